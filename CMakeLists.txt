@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(gaitcast VERSION 0.1.0 LANGUAGES C CXX)
+
+# Predicts future joint trajectories and gait events from joint velocities
+# (Tanghe et al., "Gait Trajectory and Event Prediction from State Estimation for
+# Exoskeletons during Gait"). See README.md and docs/.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(GAITCAST_SANITIZE "none" CACHE STRING "Sanitizer build: none, address (ASan+UBSan) or thread (TSan)")
+set_property(CACHE GAITCAST_SANITIZE PROPERTY STRINGS none address thread)
+option(GAITCAST_BUILD_DDS "Build the Fast DDS services" ON)
+option(GAITCAST_BUILD_TESTS "Build tests and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(GAITCAST_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(GAITCAST_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT GAITCAST_SANITIZE STREQUAL "none")
+  message(FATAL_ERROR "GAITCAST_SANITIZE must be none, address or thread (got '${GAITCAST_SANITIZE}')")
+endif()
+
+# Executables land next to each other in build/bin so scripts find them in one place.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Where the read-only shared data lives (tests skip when absent).
+set(GAITCAST_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding paper/, data/ and docs/")
+
+add_subdirectory(common)
+if(GAITCAST_BUILD_DDS)
+  add_subdirectory(idl)
+endif()
+add_subdirectory(services)
+
+if(GAITCAST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

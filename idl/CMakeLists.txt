@@ -1,0 +1,1 @@
+# DDS types are generated here at build time by fastddsgen (never committed).

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# gaitcast_add_test(<name> SOURCES a.cpp b.cpp [LIBS lib...])
+# Every unit test knows where ../shared is so real-data tests can find it (or skip).
+function(gaitcast_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE gaitcast_core GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE GAITCAST_SHARED_DIR="${GAITCAST_SHARED_DIR}"
+                                             GAITCAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)

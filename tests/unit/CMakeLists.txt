@@ -1,0 +1,1 @@
+gaitcast_add_test(test_gait_types SOURCES test_gait_types.cpp)
