@@ -2,9 +2,29 @@
 # Links Eigen, NLopt and nlohmann-json only: no DDS, no logger (see docs/architecture.md).
 add_library(gaitcast_core STATIC
   gait/gait_types.cpp
+  gait/fourier.cpp
+  gait/ppca.cpp
+  gait/gait_model.cpp
+  gait/model_io.cpp
+  gait/training.cpp
+  gait/estimator_config.cpp
+  gait/measurement_model.cpp
+  gait/window_problem.cpp
+  gait/slsqp_solver.cpp
+  gait/arrival_cost.cpp
+  gait/estimator.cpp
+  gait/estimator_startup.cpp
+  gait/predictor.cpp
+  data/sha256.cpp
   data/trial_io.cpp
+  data/trial_csv.cpp
+  data/opensim_io.cpp
+  data/dataset.cpp
+  data/text_table.cpp
   data/preprocess.cpp
   data/synth.cpp
+  data/synth_curves.cpp
+  data/synth_subject.cpp
 )
 target_include_directories(gaitcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_core PUBLIC Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)

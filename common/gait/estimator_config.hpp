@@ -1,0 +1,110 @@
+#pragma once
+/// @file estimator_config.hpp
+/// @brief Settings of the moving horizon estimator (paper §IV-B); defaults are Table II.
+
+#include <cstdint>
+#include <string>
+
+namespace gaitcast {
+
+/// How the MHE problem (eq. 18–24) is posed to the solver.
+enum class MheFormulation : std::uint8_t {
+  /// Decision variable: the state at the window's oldest sample (m+3 variables); the window's
+  /// states follow the process model (eq. 19 with e_p = 0) and process noise enters through the
+  /// arrival cost. Real-time default.
+  Condensed = 0,
+  /// As in the paper: every state x_0..x_N is a decision variable ((N+1)(m+3) variables) with
+  /// the process-noise penalty of eq. (18). SLSQP is dense, so this costs O(n^3) per iteration.
+  Full = 1,
+};
+
+const char* to_string(MheFormulation f);
+/// "condensed" / "full"; throws std::invalid_argument naming the value otherwise.
+MheFormulation parse_formulation(const std::string& text);
+
+struct EstimatorConfig {
+  MheFormulation formulation = MheFormulation::Condensed;
+  int window = 10;           ///< N, samples in the window (Table II); 1..200
+  double sample_time_s = 0.01;  ///< Delta t, the nominal sample time the process noise refers to (Table II)
+
+  // Process noise per nominal sample (eq. 26, Table II); scaled by elapsed time / sample_time_s.
+  double q_v = 1e-6;    ///< Q_v, s^-2
+  double q_s = 1e-6;    ///< Q_sl = Q_sr
+  double q_x = 1e-6;    ///< Q_x (per latent variable)
+
+  // Bounds (eq. 22–24, Table II).
+  double latent_bound = 5.0;  ///< |x*_i| <= latent_bound
+  double v_min = 0.4;         ///< s^-1
+  double v_max = 1.5;         ///< s^-1
+  double ds_min = 0.45;       ///< lower bound on s_l - s_r
+  double ds_max = 0.55;       ///< upper bound on s_l - s_r
+
+  // Solver (NLopt LD_SLSQP).
+  int max_evaluations = 40;   ///< per step; the real-time cap
+  double ftol_rel = 1e-9;
+  double xtol_rel = 1e-7;
+
+  // Start-up (no prior knowledge of phase): grid search over phase and speed on a buffer of
+  // init_window_s seconds, refine the best candidates, then replay the buffer through the MHE.
+  double init_window_s = 0.6;
+  int init_phase_grid = 24;
+  int init_speed_grid = 5;
+  int init_candidates = 3;
+  double init_sigma_v = 0.1;    ///< prior std of v after start-up, s^-1
+  double init_sigma_s = 0.05;   ///< prior std of phase after start-up, cycles
+  double init_sigma_ds = 0.02;  ///< prior std of s_l - s_r after start-up
+  /// Walking is assumed only when the measured velocity RMS over the start-up buffer reaches
+  /// this fraction of the model's mean-gait velocity RMS (otherwise: not walking, keep waiting).
+  double walking_rms_fraction = 0.25;
+
+  // Conformance and divergence (normalized innovation squared, NIS).
+  int nis_window = 25;              ///< samples averaged for the windowed conformance statistic
+  double divergence_nis_per_dof = 30.0;  ///< windowed NIS / dof above this counts as non-conforming
+  int divergence_steps = 30;        ///< consecutive non-conforming steps that trigger re-initialization
+
+  /// Adaptive process noise: while the windowed NIS per dof exceeds adapt_nis_per_dof (under
+  /// the model it is chi-square/dof with 6 x nis_window dof: 1 +- 0.12 at the defaults), the
+  /// process noise of v and s_l/s_r is multiplied by adapt_q_factor so a sudden change of
+  /// speed is followed within a stride instead of several (1 disables).
+  double adapt_nis_per_dof = 1.5;
+  double adapt_q_factor = 100.0;
+
+  // Gaps between samples.
+  double gap_reset_s = 0.75;  ///< a gap longer than this re-initializes the estimator
+
+  /// Extra standard deviation of event measurements (paper §VI), cycles.
+  double event_sigma = 0.01;
+};
+
+/// Checks every field; throws std::invalid_argument naming the key, the value and the range.
+void validate(const EstimatorConfig& cfg);
+
+/// Outcome of one solve, mapped on purpose from every NLopt 2.7 result and exception.
+enum class SolverStatus : std::uint8_t {
+  NotRun = 0,        ///< no solve this step (initializing, no data)
+  Success = 1,       ///< NLOPT_SUCCESS
+  FtolReached = 2,   ///< NLOPT_FTOL_REACHED
+  XtolReached = 3,   ///< NLOPT_XTOL_REACHED
+  MaxEvalReached = 4,   ///< NLOPT_MAXEVAL_REACHED: real-time cap hit; best point kept
+  MaxTimeReached = 5,   ///< NLOPT_MAXTIME_REACHED
+  StopvalReached = 6,   ///< NLOPT_STOPVAL_REACHED
+  RoundoffLimited = 7,  ///< nlopt::roundoff_limited thrown: best point kept (usually fine)
+  ForcedStop = 8,       ///< nlopt::forced_stop thrown
+  Failure = 9,          ///< NLOPT_FAILURE (std::runtime_error): best point kept if finite
+  InvalidArgs = 10,     ///< std::invalid_argument (e.g. start outside bounds): a bug, flagged
+  OutOfMemory = 11,     ///< std::bad_alloc
+};
+const char* to_string(SolverStatus s);
+/// True when the returned point is a converged or acceptable solution.
+bool solver_ok(SolverStatus s);
+
+/// What the estimator is doing.
+enum class EstimatorMode : std::uint8_t {
+  WaitingForData = 0,  ///< nothing received yet
+  Initializing = 1,    ///< filling the start-up buffer; no usable estimate
+  NotWalking = 2,      ///< velocities too small to be walking; waiting
+  Tracking = 3,        ///< locked on; estimates usable
+};
+const char* to_string(EstimatorMode m);
+
+}  // namespace gaitcast

@@ -1,0 +1,152 @@
+// Start-up of the estimator without prior knowledge of the phase (issue: robust start):
+// grid search over (s_l, v) with the mean gait, refinement of the best candidates by SLSQP on
+// the whole start-up buffer, then a replay of the buffer through the MHE so the arrival cost
+// holds every sample exactly once.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "gait/estimator.hpp"
+
+namespace gaitcast {
+
+double GaitEstimator::grid_cost(double s0, double v, double ds) const {
+  // Mean gait (x* = 0), weighted by R^-1 = 1/(v^2 sigma^2) as in eq. (18), (30).
+  const double w = 1.0 / measurement_variance(v);
+  const double t0 = init_buffer_.front().t_s;
+  std::array<double, 2 * kMaxHarmonics> phi{}, dphi{};
+  double cost = 0.0;
+  for (const VelocitySample& smp : init_buffer_) {
+    const double sl = s0 + v * (smp.t_s - t0);
+    const double s[2] = {sl, sl - ds};
+    for (int leg = 0; leg < kLegs; ++leg) {
+      double f[3], fp[3];
+      mm_.leg(s[leg], mean_projection_, f, fp, phi.data(), dphi.data());
+      for (int j = 0; j < kJointsPerLeg; ++j) {
+        const int ch = leg * kJointsPerLeg + j;
+        if (!(smp.valid & (1u << ch))) continue;
+        const double r = smp.z(ch) - v * f[j];
+        cost += w * r * r;
+      }
+    }
+  }
+  return cost;
+}
+
+void GaitEstimator::initialize_from_buffer() {
+  // Is the subject walking at all? Standing still fits the model badly and must not lock on.
+  double ss = 0.0;
+  int count = 0;
+  for (const VelocitySample& smp : init_buffer_)
+    for (int ch = 0; ch < kChannels; ++ch)
+      if (smp.valid & (1u << ch)) {
+        ss += smp.z(ch) * smp.z(ch);
+        ++count;
+      }
+  const double rms = count > 0 ? std::sqrt(ss / count) : 0.0;
+  if (rms < cfg_.walking_rms_fraction * model_velocity_rms_) {
+    est_.mode = EstimatorMode::NotWalking;
+    return;
+  }
+
+  // Grid over phase and speed (v within the training range, inside the bounds).
+  const auto& st = model_->stats();
+  const double v_lo = std::clamp(0.9 / st.stride_time_max_s, cfg_.v_min, cfg_.v_max);
+  const double v_hi = std::clamp(1.1 / st.stride_time_min_s, v_lo, cfg_.v_max);
+  const double ds0 = std::clamp(st.phase_offset_mean, cfg_.ds_min, cfg_.ds_max);
+  struct Candidate {
+    double cost, s0, v;
+  };
+  constexpr int kMaxCandidates = 16;
+  std::array<Candidate, kMaxCandidates> best{};
+  const int keep = std::min(cfg_.init_candidates, kMaxCandidates);
+  int have = 0;
+  for (int iv = 0; iv < cfg_.init_speed_grid; ++iv) {
+    const double v = cfg_.init_speed_grid == 1 ? 0.5 * (v_lo + v_hi)
+                                               : v_lo + (v_hi - v_lo) * iv / (cfg_.init_speed_grid - 1);
+    for (int ip = 0; ip < cfg_.init_phase_grid; ++ip) {
+      const double s0 = static_cast<double>(ip) / cfg_.init_phase_grid;
+      const Candidate c{grid_cost(s0, v, ds0), s0, v};
+      // Insert into the sorted top-k list.
+      int pos = std::min(have, keep);
+      while (pos > 0 && best[static_cast<std::size_t>(pos - 1)].cost > c.cost) {
+        if (pos < keep) best[static_cast<std::size_t>(pos)] = best[static_cast<std::size_t>(pos - 1)];
+        --pos;
+      }
+      if (pos < keep) {
+        best[static_cast<std::size_t>(pos)] = c;
+        have = std::min(have + 1, keep);
+      }
+    }
+  }
+
+  // Refine each candidate on the whole buffer: weak prior on v, s_l; the symmetry prior on
+  // ds; the PPCA prior x* ~ N(0, I) (eq. 7).
+  const int m = model_->modes();
+  wd_.samples = init_buffer_.data();
+  wd_.count = static_cast<int>(init_buffer_.size());
+  wd_.t_ref = init_buffer_.front().t_s;
+  wd_.prior_info.setZero();
+  wd_.prior_info(kIdxV, kIdxV) = 1e-4;
+  wd_.prior_info(kIdxSl, kIdxSl) = 1e-4;
+  wd_.prior_info(kIdxDs, kIdxDs) = 1.0 / (cfg_.init_sigma_ds * cfg_.init_sigma_ds);
+  for (int i = 0; i < m; ++i) wd_.prior_info(kIdxLatent + i, kIdxLatent + i) = 1.0;
+  condensed_.set_data(&wd_);
+  solver_.set_max_evaluations(4 * cfg_.max_evaluations);
+  double best_cost = HUGE_VAL;
+  Eigen::VectorXd& x = xpred_;  // workspace
+  for (int c = 0; c < have; ++c) {
+    const Candidate& cand = best[static_cast<std::size_t>(c)];
+    wd_.prior_mean.setZero();
+    wd_.prior_mean(kIdxV) = cand.v;
+    wd_.prior_mean(kIdxSl) = cand.s0;
+    wd_.prior_mean(kIdxDs) = ds0;
+    wd_.meas_weight = 1.0 / measurement_variance(cand.v);
+    x = wd_.prior_mean;
+    condensed_.gauss_newton(x, H_);
+    solver_.set_scaling(H_.diagonal().cwiseSqrt());
+    const SolveResult r = solver_.solve(condensed_, x);
+    if (getenv("GC_DEBUG")) fprintf(stderr, "cand s0=%.3f v=%.3f grid=%.1f -> cost %.1f evals %d status %s v=%.3f s=%.3f x0=%.2f\n", cand.s0, cand.v, cand.cost, r.cost, r.evaluations, to_string(r.status), x(0), x(1), x.size()>3?x(3):0.0);
+    // Candidates were solved with their own R = v^2 sigma^2; compare them at their solutions'
+    // own v so the weights agree with eq. (30).
+    wd_.meas_weight = 1.0 / measurement_variance(x(kIdxV));
+    const double c_at_solution = std::isfinite(r.cost) ? condensed_.cost(x.data(), nullptr) : HUGE_VAL;
+    if (c_at_solution < best_cost) {
+      best_cost = c_at_solution;
+      xhat_ = x;
+    }
+  }
+  solver_.set_max_evaluations(cfg_.max_evaluations);
+  if (!std::isfinite(best_cost)) {  // nothing usable; try again with the next sample
+    est_.mode = EstimatorMode::Initializing;
+    return;
+  }
+
+  // Arrival prior one nominal sample before the buffer: the refined phase and speed with the
+  // start-up uncertainty, and the PPCA prior on x* (mean 0, covariance I).
+  const double t_a = init_buffer_.front().t_s - cfg_.sample_time_s;
+  Eigen::VectorXd& mean = xpred_;  // workspace (n)
+  mean.setZero();
+  mean(kIdxV) = xhat_(kIdxV);
+  mean(kIdxSl) = xhat_(kIdxSl) - xhat_(kIdxV) * cfg_.sample_time_s;
+  mean(kIdxDs) = xhat_(kIdxDs);
+  scratch_.setIdentity();
+  scratch_(kIdxV, kIdxV) = cfg_.init_sigma_v * cfg_.init_sigma_v;
+  scratch_(kIdxSl, kIdxSl) = cfg_.init_sigma_s * cfg_.init_sigma_s;
+  scratch_(kIdxDs, kIdxDs) = cfg_.init_sigma_ds * cfg_.init_sigma_ds;
+  arrival_.reset(t_a, mean, scratch_);
+
+  // Replay: the warm start of the first window is the refined state at the buffer's start.
+  window_.clear();
+  have_solution_ = true;
+  have_scaling_ = false;
+  est_.mode = EstimatorMode::Tracking;
+  for (const VelocitySample& smp : init_buffer_) track(smp, true);
+  nis_pos_ = nis_count_ = 0;
+  nonconforming_steps_ = 0;
+  est_.conforming = true;
+}
+
+}  // namespace gaitcast

@@ -1,0 +1,47 @@
+#pragma once
+/// @file gait_estimate.hpp
+/// @brief What the estimator publishes every step: state, covariance, solver outcome,
+/// conformance and flags.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "gait/estimator_config.hpp"
+#include "gait/measurement_model.hpp"
+
+namespace gaitcast {
+
+struct GaitEstimate {
+  double t_s = 0.0;              ///< time of the newest sample this estimate includes
+  EstimatorMode mode = EstimatorMode::WaitingForData;
+  Eigen::VectorXd x;             ///< [v, s_l, s_l - s_r, x*] at t_s (s_l unwrapped)
+  Eigen::MatrixXd P;             ///< covariance of x
+  SolverStatus status = SolverStatus::NotRun;
+  int evaluations = 0;           ///< objective evaluations this step
+  double cost = 0.0;             ///< MHE cost at the solution (eq. 18)
+  /// Conformance (paper §VI): normalized innovation squared of the newest sample against the
+  /// prediction before it was used, and its average per degree of freedom over the last
+  /// nis_window samples. About 1 per dof when measurements follow the model.
+  double nis = 0.0;
+  int nis_dof = 0;
+  double nis_window_per_dof = 0.0;
+  bool conforming = true;        ///< nis_window_per_dof below the divergence threshold
+  bool reinitialized = false;    ///< the estimator restarted its start-up on this step
+  bool diverged = false;         ///< ... because the measurements stopped conforming
+  bool after_gap = false;        ///< a gap longer than 1.5 sample times preceded this sample
+  std::uint64_t steps = 0;
+  std::uint64_t reinitializations = 0;
+
+  bool locked() const { return mode == EstimatorMode::Tracking; }
+  double v() const { return x(kIdxV); }
+  double s_l() const { return x(kIdxSl); }
+  double s_r() const { return x(kIdxSl) - x(kIdxDs); }
+  double stride_time_s() const { return 1.0 / x(kIdxV); }
+  /// Standard deviation of s_r = s_l - ds from the covariance.
+  double s_r_std() const {
+    return std::sqrt(std::max(0.0, P(kIdxSl, kIdxSl) + P(kIdxDs, kIdxDs) - 2.0 * P(kIdxSl, kIdxDs)));
+  }
+  double std_of(int i) const { return std::sqrt(std::max(0.0, P(i, i))); }
+};
+
+}  // namespace gaitcast

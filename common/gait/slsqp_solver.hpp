@@ -1,0 +1,61 @@
+#pragma once
+/// @file slsqp_solver.hpp
+/// @brief One reusable NLopt LD_SLSQP instance with bounds, mapping every outcome to
+/// SolverStatus and keeping the best point evaluated (SLSQP's returned point can be worse
+/// than one it tried, and NLopt 2.7's C++ API throws on roundoff_limited/forced_stop/failure).
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "gait/estimator_config.hpp"
+#include "gait/window_problem.hpp"
+
+namespace nlopt {
+class opt;
+}
+
+namespace gaitcast {
+
+struct SolveResult {
+  SolverStatus status = SolverStatus::NotRun;
+  double cost = 0.0;
+  int evaluations = 0;
+};
+
+class SlsqpSolver {
+ public:
+  /// Creates the NLopt object for `dim` variables (allocates; do this at start-up).
+  SlsqpSolver(int dim, const EstimatorConfig& cfg);
+  ~SlsqpSolver();
+  SlsqpSolver(const SlsqpSolver&) = delete;
+  SlsqpSolver& operator=(const SlsqpSolver&) = delete;
+
+  int dim() const { return dim_; }
+  void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  void set_max_evaluations(int n);
+  /// Diagonal variable scaling y = d .* x used inside the solve (d > 0). SLSQP restarts its
+  /// quasi-Newton Hessian from the identity on every call; scaling each variable by the square
+  /// root of its Gauss–Newton curvature makes that start nearly exact, which cuts the number
+  /// of iterations several-fold. Ones by default.
+  void set_scaling(const Eigen::Ref<const Eigen::VectorXd>& d);
+
+  /// Minimizes problem.cost from x (clipped into the bounds first; NLopt rejects a start a
+  /// hair outside them). On return x holds the best finite point evaluated.
+  SolveResult solve(WindowProblem& problem, Eigen::Ref<Eigen::VectorXd> x);
+
+ private:
+  static double objective(unsigned n, const double* x, double* grad, void* data);
+
+  int dim_;
+  std::unique_ptr<nlopt::opt> opt_;
+  void apply_bounds();
+
+  std::vector<double> x_, lower_, upper_, best_x_;
+  std::vector<double> scale_, scaled_lower_, scaled_upper_, x_unscaled_, grad_unscaled_;
+  double best_f_ = 0.0;
+  int evals_ = 0;
+  WindowProblem* problem_ = nullptr;
+};
+
+}  // namespace gaitcast

@@ -1,0 +1,85 @@
+// gaitcast model-info: what a model file holds (modes, variance, event timings, provenance).
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "gait/model_io.hpp"
+
+namespace gaitcast::cli {
+
+namespace {
+nlohmann::json info_json(const GaitModel& m, const std::string& path) {
+  const auto& st = m.stats();
+  const auto& pv = m.provenance();
+  nlohmann::json j;
+  j["file"] = path;
+  j["schema_version"] = kModelSchemaVersion;
+  j["modes"] = m.modes();
+  j["harmonics"] = m.harmonics();
+  j["points"] = m.hyperparameters().points;
+  j["sigma2"] = m.sigma2();
+  j["explained_variance"] = std::vector<double>(st.explained_variance.data(), st.explained_variance.data() + st.explained_variance.size());
+  j["explained_variance_total"] = st.explained_variance.sum();
+  for (GaitEvent ev : kModelledEvents) {
+    if (m.has_event(ev)) j["mean_event_timing"][to_string(ev)] = m.mean_event_phase(ev);
+  }
+  j["stride_time_s"] = {{"min", st.stride_time_min_s}, {"mean", st.stride_time_mean_s}, {"max", st.stride_time_max_s}};
+  j["phase_offset"] = {{"min", st.phase_offset_min}, {"mean", st.phase_offset_mean}, {"max", st.phase_offset_max}};
+  j["fourier_fit_rel_rms"] = st.fourier_fit_rel_rms;
+  int files_with_strides = 0;
+  for (const auto& f : pv.files) files_with_strides += f.strides > 0 ? 1 : 0;
+  j["provenance"] = {{"files", pv.files.size()},
+                     {"trial_files_used", files_with_strides},
+                     {"subjects", pv.subjects},
+                     {"strides_used", pv.strides_used},
+                     {"strides_rejected", pv.strides_rejected},
+                     {"files_rejected", pv.files_rejected.size()},
+                     {"solver", pv.solver},
+                     {"created_utc", pv.created_utc},
+                     {"tool_version", pv.tool_version}};
+  return j;
+}
+}  // namespace
+
+Command add_model_info(CLI::App& app) {
+  auto* sub = app.add_subcommand("model-info", "Summarize a model file");
+  auto path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  sub->add_option("model", *path, "Model file (JSON)")->required();
+  sub->add_flag("--json", *as_json, "Machine-readable output");
+  return [path, as_json]() {
+    const GaitModel m = load_model(*path);
+    const nlohmann::json j = info_json(m, *path);
+    if (*as_json) {
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    const auto& st = m.stats();
+    std::printf("model %s (schema v%d)\n", path->c_str(), kModelSchemaVersion);
+    std::printf("  modes m = %d, harmonics K = %d, points d = %d, sigma2 = %.4g\n", m.modes(), m.harmonics(),
+                m.hyperparameters().points, m.sigma2());
+    std::printf("  explained variance per mode:");
+    for (Eigen::Index i = 0; i < st.explained_variance.size(); ++i) std::printf(" %.1f%%", 100 * st.explained_variance(i));
+    std::printf("  (total %.1f%%)\n", 100 * st.explained_variance.sum());
+    std::printf("  mean event timing:");
+    for (GaitEvent ev : kModelledEvents) {
+      if (m.has_event(ev)) {
+        std::printf(" %s %.3f", to_string(ev), m.mean_event_phase(ev));
+      } else {
+        std::printf(" %s (not in training data)", to_string(ev));
+      }
+    }
+    std::printf("\n  stride time %.2f .. %.2f s (mean %.2f), s_l - s_r %.3f .. %.3f\n", st.stride_time_min_s,
+                st.stride_time_max_s, st.stride_time_mean_s, st.phase_offset_min, st.phase_offset_max);
+    std::printf("  Fourier fit residual %.2f %% RMS\n", 100 * st.fourier_fit_rel_rms);
+    const auto& pv = m.provenance();
+    std::printf("  provenance: %d subjects, %d strides (%s), created %s by %s\n", pv.subjects, pv.strides_used,
+                pv.solver.c_str(), pv.created_utc.c_str(), pv.tool_version.c_str());
+    for (const auto& [reason, n] : pv.strides_rejected) std::printf("    strides rejected %d: %s\n", n, reason.c_str());
+    std::printf("    %zu files hashed (sha256); %zu files rejected\n", pv.files.size(), pv.files_rejected.size());
+    return 0;
+  };
+}
+
+}  // namespace gaitcast::cli

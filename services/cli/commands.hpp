@@ -1,0 +1,15 @@
+#pragma once
+// Subcommands of the `gaitcast` tool. Each registers its options on the CLI11 app and returns
+// the function to run when chosen; errors go to stderr with a non-zero exit code.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace gaitcast::cli {
+
+using Command = std::function<int()>;
+
+Command add_synth(CLI::App& app);
+Command add_train(CLI::App& app);
+Command add_model_info(CLI::App& app);
+
+}  // namespace gaitcast::cli
