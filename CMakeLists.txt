@@ -43,10 +43,15 @@ find_package(CLI11 REQUIRED)
 # Where the read-only shared data lives (tests skip when absent).
 set(GAITCAST_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding paper/, data/ and docs/")
 
-add_subdirectory(common)
 if(GAITCAST_BUILD_DDS)
+  # Found here, not in idl/, because imported targets are directory-scoped and common/dds,
+  # common/runtime and services link fastrtps too. Targets have no namespace in Fast DDS 2.9.
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps REQUIRED)
+  # Before common/: common/dds links gaitcast_idl and uses its generated headers.
   add_subdirectory(idl)
 endif()
+add_subdirectory(common)
 add_subdirectory(services)
 
 if(GAITCAST_BUILD_TESTS)

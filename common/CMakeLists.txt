@@ -16,6 +16,7 @@ add_library(gaitcast_core STATIC
   gait/estimator_startup.cpp
   gait/predictor.cpp
   data/sha256.cpp
+  data/causal_differentiator.cpp
   data/trial_io.cpp
   data/trial_csv.cpp
   data/opensim_io.cpp
@@ -29,3 +30,8 @@ add_library(gaitcast_core STATIC
 target_include_directories(gaitcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_core PUBLIC Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 set_target_properties(gaitcast_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(GAITCAST_BUILD_DDS)
+  add_subdirectory(dds)
+  add_subdirectory(runtime)
+endif()

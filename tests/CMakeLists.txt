@@ -13,3 +13,7 @@ function(gaitcast_add_test name)
 endfunction()
 
 add_subdirectory(unit)
+if(GAITCAST_BUILD_DDS)
+  add_subdirectory(integration)
+endif()
+add_subdirectory(bench)

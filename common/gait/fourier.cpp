@@ -62,6 +62,16 @@ void FourierBasis::eval(double s, int order, double* out) const {
   apply_order(c.data(), sn.data(), harmonics_, order, out);
 }
 
+void FourierBasis::eval01(double s, double* phi, double* dphi) const {
+  const int K = harmonics_;
+  harmonics_at(s, K, phi, phi + K);  // cos into phi[0..K), sin into phi[K..2K)
+  for (int k = 0; k < K; ++k) {
+    const double w = kTwoPi * (k + 1);
+    dphi[k] = -w * phi[K + k];  // d/ds cos = -w sin
+    dphi[K + k] = w * phi[k];   // d/ds sin =  w cos
+  }
+}
+
 void FourierBasis::eval_orders(double s, int min_order, int max_order, Eigen::Ref<Eigen::MatrixXd> out) const {
   std::array<double, kMaxHarmonics> c{}, sn{};
   std::array<double, 2 * kMaxHarmonics> row{};

@@ -25,6 +25,9 @@ class FourierBasis {
   /// Periodic: s is reduced modulo 1 first, so s >= 1 and s < 0 are valid.
   void eval(double s, int order, double* out) const;
 
+  /// Value and first derivative together (the estimator's hot path): one trig evaluation.
+  void eval01(double s, double* phi, double* dphi) const;
+
   /// Orders min_order..max_order at once from one trig evaluation: row r of `out`
   /// ((max-min+1) x size()) is order min_order + r.
   void eval_orders(double s, int min_order, int max_order, Eigen::Ref<Eigen::MatrixXd> out) const;

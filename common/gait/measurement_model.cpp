@@ -19,8 +19,7 @@ void MeasurementModel::project(const double* xstar, Projection& p) const {
 void MeasurementModel::leg(double s, const Projection& p, double f[3], double fp[3], double* phi,
                            double* dphi) const {
   const int n2k = model_->basis().size();
-  model_->basis().eval(s, 0, phi);
-  model_->basis().eval(s, 1, dphi);
+  model_->basis().eval01(s, phi, dphi);
   for (int j = 0; j < kJointsPerLeg; ++j) {
     double a = 0.0, b = 0.0;
     for (int i = 0; i < n2k; ++i) {

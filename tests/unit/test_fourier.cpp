@@ -83,3 +83,19 @@ TEST(Fourier, RejectsBadArguments) {
 
 }  // namespace
 }  // namespace gaitcast
+
+namespace gaitcast {
+namespace {
+TEST(Fourier, Eval01MatchesEval) {
+  FourierBasis basis(9);
+  Eigen::VectorXd a(18), b(18), c(18), d(18);
+  for (double s : {0.0, 0.123, 0.999999, 3.7}) {
+    basis.eval01(s, a.data(), b.data());
+    basis.eval(s, 0, c.data());
+    basis.eval(s, 1, d.data());
+    EXPECT_LT((a - c).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((b - d).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+}  // namespace
+}  // namespace gaitcast

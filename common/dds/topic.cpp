@@ -1,0 +1,61 @@
+#include "dds/topic.hpp"
+
+#include <fastdds/dds/log/Log.hpp>
+
+namespace gaitcast::dds::detail {
+
+fdds::Topic* create_topic(Participant& participant, fdds::TypeSupport type,
+                          const std::string& topic_name) {
+  std::lock_guard<std::mutex> lock(participant.entity_mutex());
+  fdds::DomainParticipant& dp = participant.get();
+  const std::string type_name = type.get_type_name();
+  if (dp.find_type(type_name).empty()) {
+    // Must be set before register_type. Cyclone DDS 0.10 rejects endpoints announcing
+    // Fast DDS's TypeInformation; without it matching is by type name.
+    const bool announce = participant.config().send_type_information;
+    type->auto_fill_type_information(announce);
+    type->auto_fill_type_object(announce);
+    if (type.register_type(&dp) != ReturnCode::RETCODE_OK) {
+      throw DdsError("cannot register type " + type_name);
+    }
+  }
+  if (dp.lookup_topicdescription(topic_name) != nullptr) {
+    throw DdsError("topic '" + topic_name + "' already exists on participant '" +
+                   participant.config().name + "': share one Topic object instead");
+  }
+  fdds::Topic* topic = dp.create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic '" + topic_name + "'");
+  return topic;
+}
+
+void delete_topic(Participant& participant, fdds::Topic* topic) {
+  if (topic == nullptr) return;
+  std::lock_guard<std::mutex> lock(participant.entity_mutex());
+  if (participant.get().delete_topic(topic) != ReturnCode::RETCODE_OK) {
+    EPROSIMA_LOG_ERROR(GAITCAST_DDS, "delete_topic failed (endpoints still using it?)");
+  }
+}
+
+fdds::ContentFilteredTopic* create_filtered_topic(Participant& participant, fdds::Topic* topic,
+                                                  const std::string& name,
+                                                  const std::string& expression,
+                                                  const std::vector<std::string>& parameters) {
+  std::lock_guard<std::mutex> lock(participant.entity_mutex());
+  fdds::ContentFilteredTopic* filtered =
+      participant.get().create_contentfilteredtopic(name, topic, expression, parameters);
+  if (filtered == nullptr) {
+    throw DdsError("cannot create content filter '" + name + "' (" + expression +
+                   ") on topic '" + topic->get_name() + "'");
+  }
+  return filtered;
+}
+
+void delete_filtered_topic(Participant& participant, fdds::ContentFilteredTopic* topic) {
+  if (topic == nullptr) return;
+  std::lock_guard<std::mutex> lock(participant.entity_mutex());
+  if (participant.get().delete_contentfilteredtopic(topic) != ReturnCode::RETCODE_OK) {
+    EPROSIMA_LOG_ERROR(GAITCAST_DDS, "delete_contentfilteredtopic failed");
+  }
+}
+
+}  // namespace gaitcast::dds::detail

@@ -1,0 +1,105 @@
+#pragma once
+/// @file topic.hpp
+/// @brief Typed Topic and ContentFilteredTopic handles (shared, RAII).
+///
+/// A Topic<P> is created once per participant and name, and copied to every Writer/Reader that
+/// uses it; the DDS topic is deleted when the last copy goes (after its writers and readers).
+/// P is a fastddsgen PubSubType (e.g. gaitcast::msg::JointStatePubSubType).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds/participant.hpp"
+
+namespace gaitcast::dds {
+
+namespace detail {
+
+/// Registers `type` on the participant (once per type name), honouring
+/// ParticipantConfig::send_type_information, and creates the topic. Throws DdsError.
+fdds::Topic* create_topic(Participant& participant, fdds::TypeSupport type,
+                          const std::string& topic_name);
+void delete_topic(Participant& participant, fdds::Topic* topic);
+fdds::ContentFilteredTopic* create_filtered_topic(Participant& participant, fdds::Topic* topic,
+                                                  const std::string& name,
+                                                  const std::string& expression,
+                                                  const std::vector<std::string>& parameters);
+void delete_filtered_topic(Participant& participant, fdds::ContentFilteredTopic* topic);
+
+struct TopicState {
+  ParticipantPtr participant;
+  fdds::Topic* topic = nullptr;
+  ~TopicState() { delete_topic(*participant, topic); }
+};
+
+struct FilteredTopicState {
+  std::shared_ptr<TopicState> parent;
+  fdds::ContentFilteredTopic* topic = nullptr;
+  ~FilteredTopicState() { delete_filtered_topic(*parent->participant, topic); }
+};
+
+}  // namespace detail
+
+template <class P>
+class FilteredTopic;
+
+template <class P>
+class Topic {
+ public:
+  using Sample = typename P::type;
+
+  /// Throws DdsError (e.g. the participant already has a topic with this name).
+  Topic(ParticipantPtr participant, const std::string& name)
+      : state_(std::make_shared<detail::TopicState>()) {
+    // Constructing a sample registers the generated TypeObjects (-typeobject), which
+    // content filters look up by type name.
+    [[maybe_unused]] const Sample probe;
+    state_->participant = std::move(participant);
+    state_->topic = detail::create_topic(*state_->participant, fdds::TypeSupport(new P()), name);
+  }
+
+  /// A content-filtered view for readers, e.g. filtered("gaitcast/horizon/reply/c1",
+  /// "client_id = %0", {"'c1'"}) (string parameters need single quotes).
+  FilteredTopic<P> filtered(const std::string& name, const std::string& expression,
+                            const std::vector<std::string>& parameters) const {
+    return FilteredTopic<P>(state_, name, expression, parameters);
+  }
+
+  fdds::Topic& get() const { return *state_->topic; }
+  std::string name() const { return state_->topic->get_name(); }
+  const ParticipantPtr& participant() const { return state_->participant; }
+  const std::shared_ptr<detail::TopicState>& state() const { return state_; }
+
+ private:
+  std::shared_ptr<detail::TopicState> state_;
+};
+
+template <class P>
+class FilteredTopic {
+ public:
+  using Sample = typename P::type;
+
+  fdds::ContentFilteredTopic& get() const { return *state_->topic; }
+  const ParticipantPtr& participant() const { return state_->parent->participant; }
+  const std::shared_ptr<detail::FilteredTopicState>& state() const { return state_; }
+
+ private:
+  friend class Topic<P>;
+  FilteredTopic(std::shared_ptr<detail::TopicState> parent, const std::string& name,
+                const std::string& expression, const std::vector<std::string>& parameters)
+      : state_(std::make_shared<detail::FilteredTopicState>()) {
+    state_->parent = std::move(parent);
+    state_->topic = detail::create_filtered_topic(*state_->parent->participant,
+                                                  state_->parent->topic, name, expression,
+                                                  parameters);
+  }
+
+  std::shared_ptr<detail::FilteredTopicState> state_;
+};
+
+}  // namespace gaitcast::dds

@@ -1,0 +1,18 @@
+#pragma once
+/// @file topic_names.hpp
+/// @brief The project's DDS topic names (docs/topics.md has types, keys, QoS and rates).
+///
+/// Scheme: "gaitcast/<noun>" for streams, "gaitcast/<service>/<request|reply>" for a
+/// request/reply pair. A ROS 2 application sees them as "/gaitcast/..." only if they carry the
+/// "rt/" prefix and ROS-mangled type names; see docs/topics.md.
+
+namespace gaitcast::dds {
+
+inline constexpr const char* kJointStateTopic = "gaitcast/joint_state";
+inline constexpr const char* kGaitStateTopic = "gaitcast/gait_state";
+inline constexpr const char* kGaitEventsTopic = "gaitcast/gait_events";
+inline constexpr const char* kHorizonRequestTopic = "gaitcast/horizon/request";
+inline constexpr const char* kHorizonReplyTopic = "gaitcast/horizon/reply";
+inline constexpr const char* kServiceStatusTopic = "gaitcast/service_status";
+
+}  // namespace gaitcast::dds

@@ -1,0 +1,14 @@
+# gaitcast_runtime: what every service process needs around its DDS entities: spdlog setup,
+# rate-limited warnings, Fast DDS log routing, SIGINT/SIGTERM handling, hand-off queues and
+# removal of /dev/shm files left by dead Fast DDS processes. No math, no DDS entities.
+find_package(Threads REQUIRED)
+add_library(gaitcast_runtime STATIC
+  logging.cpp
+  rate_limited_log.cpp
+  fastdds_log.cpp
+  stop_signal.cpp
+  shm_cleanup.cpp
+)
+target_include_directories(gaitcast_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(gaitcast_runtime PUBLIC spdlog::spdlog fastrtps Threads::Threads)
+set_target_properties(gaitcast_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
