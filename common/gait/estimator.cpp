@@ -121,7 +121,8 @@ void GaitEstimator::start_from(double t_s, const Eigen::VectorXd& mean, const Ei
 
 double GaitEstimator::measurement_variance(double v) const {
   const double vv = std::max(v, cfg_.v_min);
-  return vv * vv * model_->sigma2();  // eq. (30)
+  // eq. (30) is the model's own residual; a real sensor adds its noise on top (independent).
+  return vv * vv * model_->sigma2() + cfg_.velocity_noise_std * cfg_.velocity_noise_std;
 }
 
 SampleVerdict GaitEstimator::check(const VelocitySample& s) const {
@@ -237,7 +238,8 @@ void GaitEstimator::solve_window() {
     // Scale by the curvature: the previous step's Gauss–Newton Hessian is close enough; after
     // a (re)start compute it at the warm start.
     if (!have_scaling_) condensed_.gauss_newton(xhat_, H_);
-    scale_ = H_.diagonal().cwiseSqrt();  // into a member: a Ref to the expression would allocate
+    // Into a member (a Ref to the expression would allocate); the cost's Hessian is 2 H.
+    scale_ = (2.0 * H_.diagonal()).cwiseSqrt();
     solver_.set_scaling(scale_);
     r = solver_.solve(condensed_, xhat_);
   } else {
@@ -263,12 +265,13 @@ void GaitEstimator::solve_window() {
     if (!solver) {  // one NLopt object per window fill; all exist after the first window
       solver = std::make_unique<SlsqpSolver>(dim, cfg_);
       solver->set_bounds(lower_.replicate(count + 1, 1), upper_.replicate(count + 1, 1));
+      solver->set_max_evaluations(cfg_.max_evaluations_full);
     }
     wd_.meas_weight = 1.0 / measurement_variance(Xhat_(count * n_ + kIdxV));
     full_.set_data(&wd_);
     auto Hs = Hfull_.topLeftCorner(dim, dim);
     full_.gauss_newton(Xhat_.head(dim), Hs);
-    solver->set_scaling(Hs.diagonal().cwiseSqrt());
+    solver->set_scaling((2.0 * Hs.diagonal()).cwiseSqrt());  // the cost's Hessian is 2 H
     r = solver->solve(full_, Xhat_.head(dim));
   }
   have_solution_ = true;

@@ -28,6 +28,8 @@ bool pos(double x) { return std::isfinite(x) && x > 0; }
 void validate(const EstimatorConfig& c) {
   check(c.window >= 1 && c.window <= 200, "window", c.window, "1..200");
   check(pos(c.sample_time_s) && c.sample_time_s <= 0.1, "sample_time_s", c.sample_time_s, "(0, 0.1] s");
+  check(std::isfinite(c.velocity_noise_std) && c.velocity_noise_std >= 0 && c.velocity_noise_std < 10,
+        "velocity_noise_std", c.velocity_noise_std, "[0, 10) rad/s");
   check(pos(c.q_v), "q_v", c.q_v, "> 0");
   check(pos(c.q_s), "q_s", c.q_s, "> 0");
   check(pos(c.q_x), "q_x", c.q_x, "> 0");
@@ -37,6 +39,8 @@ void validate(const EstimatorConfig& c) {
   check(std::isfinite(c.ds_min) && c.ds_min > 0 && c.ds_min < 1, "ds_min", c.ds_min, "(0, 1)");
   check(std::isfinite(c.ds_max) && c.ds_max > c.ds_min && c.ds_max < 1, "ds_max", c.ds_max, "(ds_min, 1)");
   check(c.max_evaluations >= 1 && c.max_evaluations <= 100000, "max_evaluations", c.max_evaluations, "1..100000");
+  check(c.max_evaluations_full >= 1 && c.max_evaluations_full <= 100000, "max_evaluations_full",
+        c.max_evaluations_full, "1..100000");
   check(std::isfinite(c.ftol_rel) && c.ftol_rel >= 0, "ftol_rel", c.ftol_rel, ">= 0");
   check(std::isfinite(c.xtol_rel) && c.xtol_rel >= 0, "xtol_rel", c.xtol_rel, ">= 0");
   check(pos(c.init_window_s) && c.init_window_s <= 5, "init_window_s", c.init_window_s, "(0, 5] s");

@@ -27,9 +27,18 @@ struct EstimatorConfig {
   int window = 10;           ///< N, samples in the window (Table II); 1..200
   double sample_time_s = 0.01;  ///< Delta t, the nominal sample time the process noise refers to (Table II)
 
+  /// Sensor noise on the measured joint velocities, rad/s (std), added to the model's
+  /// R = v^2 sigma^2 of eq. (30), which only describes how far strides deviate from the PPCA
+  /// model. Without it a very regular training set (small sigma^2) makes noisy sensors look
+  /// non-conforming. 0.05 rad/s ~ 3 deg/s, a causally differentiated 100 Hz signal.
+  double velocity_noise_std = 0.05;
+
   // Process noise per nominal sample (eq. 26, Table II); scaled by elapsed time / sample_time_s.
   double q_v = 1e-6;    ///< Q_v, s^-2
-  double q_s = 1e-6;    ///< Q_sl = Q_sr
+  /// Q_sl = Q_sr. Table II has 1e-6; on synthetic walks with known truth that lets the phase
+  /// random walk absorb a 2 % bias of v (amplitude and speed are confounded in eq. 29), while
+  /// 1e-7 keeps v within 0.8 % and the phase error at 0.1 % (tests/unit/test_estimator_synth).
+  double q_s = 1e-7;
   double q_x = 1e-6;    ///< Q_x (per latent variable)
 
   // Bounds (eq. 22–24, Table II).
@@ -40,7 +49,14 @@ struct EstimatorConfig {
   double ds_max = 0.55;       ///< upper bound on s_l - s_r
 
   // Solver (NLopt LD_SLSQP).
-  int max_evaluations = 40;   ///< per step; the real-time cap
+  /// Objective calls per step (NLopt maxeval), the real-time cap. The warm start is within a
+  /// sample of the optimum, so a few SLSQP iterations suffice (cf. the real-time iteration
+  /// scheme of Kühl et al. 2011, the paper's ref. [39], which does one per sample); tracking
+  /// accuracy was the same for caps of 4 to 40 on synthetic walks. Hitting it is reported as
+  /// MaxEvalReached with the best point kept.
+  int max_evaluations = 10;
+  /// The same cap for the full formulation, whose (N+1)(m+3) variables need more iterations.
+  int max_evaluations_full = 200;
   /// Stopping tolerances. The warm start is already close, so tighter values (1e-9 / 1e-7)
   /// double the evaluations without changing the tracking accuracy (measured on synthetic
   /// walks: phase RMSE 0.42 % either way).

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "gait/estimator.hpp"
 
@@ -106,9 +104,8 @@ void GaitEstimator::initialize_from_buffer() {
     wd_.meas_weight = 1.0 / measurement_variance(cand.v);
     x = wd_.prior_mean;
     condensed_.gauss_newton(x, H_);
-    solver_.set_scaling(H_.diagonal().cwiseSqrt());
+    solver_.set_scaling((2.0 * H_.diagonal()).cwiseSqrt());  // the cost's Hessian is 2 H
     const SolveResult r = solver_.solve(condensed_, x);
-    if (getenv("GC_DEBUG")) fprintf(stderr, "cand s0=%.3f v=%.3f grid=%.1f -> cost %.1f evals %d status %s v=%.3f s=%.3f x0=%.2f\n", cand.s0, cand.v, cand.cost, r.cost, r.evaluations, to_string(r.status), x(0), x(1), x.size()>3?x(3):0.0);
     // Candidates were solved with their own R = v^2 sigma^2; compare them at their solutions'
     // own v so the weights agree with eq. (30).
     wd_.meas_weight = 1.0 / measurement_variance(x(kIdxV));

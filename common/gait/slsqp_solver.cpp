@@ -20,7 +20,8 @@ SlsqpSolver::SlsqpSolver(int dim, const EstimatorConfig& cfg)
       scaled_lower_(static_cast<std::size_t>(dim)),
       scaled_upper_(static_cast<std::size_t>(dim)),
       x_unscaled_(static_cast<std::size_t>(dim)),
-      grad_unscaled_(static_cast<std::size_t>(dim)) {
+      grad_unscaled_(static_cast<std::size_t>(dim)),
+      cache_y_(static_cast<std::size_t>(dim)) {
   // The C-style callback avoids nlopt's std::vector copies of x and grad on every evaluation.
   opt_->set_min_objective(&SlsqpSolver::objective, this);
   opt_->set_ftol_rel(cfg.ftol_rel);
@@ -58,15 +59,26 @@ void SlsqpSolver::set_max_evaluations(int n) { opt_->set_maxeval(n); }
 
 double SlsqpSolver::objective(unsigned n, const double* y, double* grad, void* data) {
   auto* self = static_cast<SlsqpSolver*>(data);
-  for (unsigned i = 0; i < n; ++i) self->x_unscaled_[i] = y[i] / self->scale_[i];
-  const double f = self->problem_->cost(self->x_unscaled_.data(), grad ? self->grad_unscaled_.data() : nullptr);
+  // SLSQP asks for f alone in its line search and then again for f and the gradient at the
+  // accepted point. The gradient costs little beyond f here, so always compute both and answer
+  // a repeated point from the cache (halves the model evaluations per step).
+  double f;
+  if (self->cache_valid_ && std::equal(y, y + n, self->cache_y_.begin())) {
+    f = self->cache_f_;
+  } else {
+    for (unsigned i = 0; i < n; ++i) self->x_unscaled_[i] = y[i] / self->scale_[i];
+    f = self->problem_->cost(self->x_unscaled_.data(), self->grad_unscaled_.data());
+    std::copy(y, y + n, self->cache_y_.begin());
+    self->cache_f_ = f;
+    self->cache_valid_ = true;
+    ++self->evals_;
+    if (std::isfinite(f) && f < self->best_f_) {
+      self->best_f_ = f;
+      std::copy(self->x_unscaled_.begin(), self->x_unscaled_.end(), self->best_x_.begin());
+    }
+  }
   if (grad) {
     for (unsigned i = 0; i < n; ++i) grad[i] = self->grad_unscaled_[i] / self->scale_[i];  // dJ/dy = dJ/dx / d
-  }
-  ++self->evals_;
-  if (std::isfinite(f) && f < self->best_f_) {
-    self->best_f_ = f;
-    std::copy(self->x_unscaled_.begin(), self->x_unscaled_.end(), self->best_x_.begin());
   }
   // A non-finite cost would poison SLSQP's quasi-Newton update; report it as huge instead.
   return std::isfinite(f) ? f : std::numeric_limits<double>::max();
@@ -81,6 +93,7 @@ SolveResult SlsqpSolver::solve(WindowProblem& problem, Eigen::Ref<Eigen::VectorX
     x_[k] = std::clamp(best_x_[k] * scale_[k], scaled_lower_[k], scaled_upper_[k]);
   }
   best_f_ = std::numeric_limits<double>::infinity();
+  cache_valid_ = false;  // the problem's data changed since the last solve
   evals_ = 0;
   SolveResult r;
   double f = 0.0;

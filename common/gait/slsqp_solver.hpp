@@ -20,7 +20,7 @@ namespace gaitcast {
 struct SolveResult {
   SolverStatus status = SolverStatus::NotRun;
   double cost = 0.0;
-  int evaluations = 0;
+  int evaluations = 0;  ///< distinct points evaluated (repeats answered from a cache)
 };
 
 class SlsqpSolver {
@@ -36,8 +36,11 @@ class SlsqpSolver {
   void set_max_evaluations(int n);
   /// Diagonal variable scaling y = d .* x used inside the solve (d > 0). SLSQP restarts its
   /// quasi-Newton Hessian from the identity on every call; scaling each variable by the square
-  /// root of its Gauss–Newton curvature makes that start nearly exact, which cuts the number
-  /// of iterations several-fold. Ones by default.
+  /// root of its curvature (the diagonal of the cost's Hessian, 2 x the Gauss–Newton
+  /// information) makes that start nearly right: ~7 evaluations per warm-started step instead
+  /// of 40+. (Full whitening by the Cholesky factor needs 4.7 evaluations but turns the bounds
+  /// into 24 general constraints and was slower overall: 67 vs 55 us per step, measured.)
+  /// Ones by default.
   void set_scaling(const Eigen::Ref<const Eigen::VectorXd>& d);
 
   /// Minimizes problem.cost from x (clipped into the bounds first; NLopt rejects a start a
@@ -53,6 +56,9 @@ class SlsqpSolver {
 
   std::vector<double> x_, lower_, upper_, best_x_;
   std::vector<double> scale_, scaled_lower_, scaled_upper_, x_unscaled_, grad_unscaled_;
+  std::vector<double> cache_y_;  // last point evaluated (scaled) with its f, grad_unscaled_
+  double cache_f_ = 0.0;
+  bool cache_valid_ = false;
   double best_f_ = 0.0;
   int evals_ = 0;
   WindowProblem* problem_ = nullptr;

@@ -88,6 +88,7 @@ void BM_Step(benchmark::State& state, MheFormulation formulation, int m, int N) 
   for (; i < 200; ++i) est.step(f.walk[i]);
   std::vector<double> us;
   us.reserve(100000);
+  double evaluations = 0.0;
   double t_offset = 0.0;
   const double span = f.walk.back().t_s - f.walk[200].t_s + 0.01;
   for (auto _ : state) {
@@ -107,11 +108,13 @@ void BM_Step(benchmark::State& state, MheFormulation formulation, int m, int N) 
     benchmark::DoNotOptimize(hp);
     benchmark::DoNotOptimize(ep);
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    evaluations += e.evaluations;
     ++i;
   }
   state.counters["p50_us"] = percentile(us, 0.50);
   state.counters["p99_us"] = percentile(us, 0.99);
   state.counters["max_us"] = percentile(us, 1.0);
+  state.counters["evals"] = us.empty() ? 0.0 : evaluations / static_cast<double>(us.size());
   state.counters["locked"] = est.estimate().locked() ? 1 : 0;
   state.counters["reinit"] = static_cast<double>(est.estimate().reinitializations);
   state.counters["vars"] = formulation == MheFormulation::Full ? (N + 1) * (m + 3) : m + 3;

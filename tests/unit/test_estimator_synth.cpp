@@ -1,0 +1,103 @@
+// The estimator and predictor on realistic synthetic gait (known truth): a model trained on
+// synthetic subjects tracks a different synthetic subject (issue 3's accuracy targets).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "data/preprocess.hpp"
+#include "data/synth.hpp"
+#include "gait/estimator.hpp"
+#include "gait/predictor.hpp"
+#include "gait/training.hpp"
+#include "model_walk.hpp"
+
+namespace gaitcast {
+namespace {
+
+std::shared_ptr<const GaitModel> synthetic_model(int modes) {
+  Dataset data;
+  for (int i = 1; i <= 8; ++i) {
+    SynthConfig c;
+    c.duration_s = 60;
+    c.seed = 40 + static_cast<std::uint64_t>(i);
+    data.trials.push_back(synthesize_walk(random_subject("train" + std::to_string(i), 3), c).trial);
+  }
+  TrainingConfig tc;
+  tc.modes = modes;
+  return std::make_shared<const GaitModel>(train_model(data, tc));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+struct Result {
+  std::vector<double> phase_err, v_err;  // |error| after the first stride
+  std::vector<double> event_err_ms;      // predicted - true at 0.2 s before each event
+  double first_lock_s = -1;
+  bool bounds_ok = true;
+};
+
+Result run_walk(const std::shared_ptr<const GaitModel>& model, const SynthTrial& st, const EstimatorConfig& cfg) {
+  const Kinematics kin = compute_kinematics(st.trial);
+  GaitEstimator est(model, cfg);
+  Predictor pred(*model);
+  Result r;
+  std::vector<GaitEstimate> history;  // for the event check
+  history.reserve(static_cast<std::size_t>(st.trial.samples()));
+  const double stride = st.truth.stride_time_s(0);
+  for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
+    VelocitySample s;
+    s.t_s = st.trial.time_s(i);
+    s.z = kin.velocity.row(i).transpose();
+    est.step(s);
+    const GaitEstimate& e = est.estimate();
+    history.push_back(e);
+    if (!e.locked()) continue;
+    if (r.first_lock_s < 0) r.first_lock_s = s.t_s;
+    for (int k = 0; k < e.x.size(); ++k)
+      if (e.x(k) < est.lower_bounds()(k) || e.x(k) > est.upper_bounds()(k)) r.bounds_ok = false;
+    if (s.t_s < stride) continue;
+    r.phase_err.push_back(std::abs(testing::phase_error(e.s_l(), st.truth.phase_l(i))));
+    r.phase_err.push_back(std::abs(testing::phase_error(e.s_r(), st.truth.phase_r(i))));
+    r.v_err.push_back(std::abs(e.v() * st.truth.stride_time_s(i) - 1.0));
+  }
+  EventPrediction ep;
+  for (const EventMark& ev : st.trial.events) {
+    const double t_pred = ev.time_s - 0.2;
+    if (t_pred < 2 * stride) continue;
+    const auto idx = static_cast<std::size_t>(std::llround((t_pred - st.trial.time_s(0)) * st.trial.rate_hz));
+    const GaitEstimate& e = history[idx];
+    if (!e.locked()) continue;
+    pred.predict_events(e, ep);
+    const EventTiming& et = ep.legs[static_cast<std::size_t>(ev.leg)][static_cast<std::size_t>(ev.event)];
+    r.event_err_ms.push_back((et.at_s - ev.time_s) * 1000.0);
+  }
+  return r;
+}
+
+TEST(EstimatorSynthetic, TracksPhaseSpeedAndEvents) {
+  auto model = synthetic_model(10);
+  SynthConfig c;
+  c.duration_s = 40;
+  c.seed = 777;
+  const SynthTrial st = synthesize_walk(random_subject("test", 11), c);
+  const Result r = run_walk(model, st, EstimatorConfig{});
+  ASSERT_GT(r.first_lock_s, 0);
+  EXPECT_LT(r.first_lock_s, st.truth.stride_time_s(0)) << "locks on within the first stride";
+  EXPECT_TRUE(r.bounds_ok);
+  ASSERT_FALSE(r.phase_err.empty());
+  EXPECT_LT(median(r.phase_err), 0.01) << "phase error under 1 % of a cycle";
+  EXPECT_LT(median(r.v_err), 0.01) << "v within 1 %";
+  ASSERT_GT(r.event_err_ms.size(), 100u);
+  std::vector<double> abs_err;
+  for (double e : r.event_err_ms) abs_err.push_back(std::abs(e));
+  EXPECT_LT(median(abs_err), 20.0) << "event timing error (median |error|) under 20 ms";
+  std::printf("phase |err| median %.4f, v |err| median %.4f, event |err| median %.1f ms over %zu events\n",
+              median(r.phase_err), median(r.v_err), median(abs_err), abs_err.size());
+}
+
+}  // namespace
+}  // namespace gaitcast
