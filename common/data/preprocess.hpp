@@ -27,11 +27,13 @@ namespace gaitcast {
 /// sample, so start-up transients have decayed before the data begin. Needs more than
 /// 3 (order + 1) samples.
 /// Derivatives are central differences of the filtered signal (one-sided at the ends).
-/// Defaults suit 100–200 Hz motion capture of walking (gait kinematics have little power above
-/// ~6 Hz). With them, at 100–200 Hz: 1 Hz loses 0.08 % of its amplitude, 2 Hz 1.2 %, 3 Hz 5.7 %,
-/// 4 Hz 16 %, and 30 Hz is cut by 58–69 dB.
+/// Defaults suit 100–200 Hz motion capture of walking: 8 Hz per pass puts the combined -3 dB
+/// point at 6.4 Hz (0.80 x cutoff for order 2), next to the usual 6 Hz for gait kinematics, without
+/// eating the knee's 3–5 Hz harmonics that accelerations and jerks are made of (6 Hz per pass
+/// would lose 16 % at 4 Hz). With them, at 100–200 Hz: 1 Hz loses 0.02 % of its amplitude, 2 Hz
+/// 0.4 %, 3 Hz 1.9 %, 4 Hz 5.9 %, and 30 Hz is cut by 48–58 dB.
 struct FilterConfig {
-  double cutoff_hz = 6.0;  ///< -3 dB of the single pass; range (0, rate/2)
+  double cutoff_hz = 8.0;  ///< -3 dB of the single pass; range (0, rate/2)
   int order = 2;           ///< per pass; 1..4
 };
 

@@ -75,10 +75,30 @@ PpcaResult ppca_closed_form(const Eigen::MatrixXd& Y, int modes) {
   return r;
 }
 
+namespace {
+
+/// Closed-form ML PPCA from a mean and a covariance (the M-step of the missing-data EM).
+void ppca_from_covariance(const Eigen::MatrixXd& S, int modes, PpcaResult& r) {
+  const Eigen::Index D = S.rows();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+  const Eigen::VectorXd lambda = eig.eigenvalues().reverse().cwiseMax(0.0);
+  const Eigen::MatrixXd U = eig.eigenvectors().rowwise().reverse();
+  const double total = lambda.sum();
+  r.sigma2 = std::max(lambda.tail(D - modes).sum() / static_cast<double>(D - modes), 1e-12);
+  r.H.resize(D, modes);
+  r.explained_variance.resize(modes);
+  for (int j = 0; j < modes; ++j) {
+    r.H.col(j) = U.col(j) * std::sqrt(std::max(lambda(j) - r.sigma2, 0.0));
+    r.explained_variance(j) = total > 0 ? lambda(j) / total : 0.0;
+  }
+  fix_signs(r.H);
+}
+
+}  // namespace
+
 PpcaResult ppca_em(const Eigen::MatrixXd& Y, int modes, const PpcaEmOptions& options) {
   check_shape(Y, modes);
-  const Eigen::Index n = Y.rows(), D = Y.cols(), m = modes;
-  // Observed mask; every column needs observations to have a mean at all.
+  const Eigen::Index n = Y.rows(), D = Y.cols();
   Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> obs(n, D);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index d = 0; d < D; ++d) {
@@ -93,11 +113,15 @@ PpcaResult ppca_em(const Eigen::MatrixXd& Y, int modes, const PpcaEmOptions& opt
   }
   if (obs.all()) return ppca_closed_form(Y, modes);  // exact, and what EM converges to
 
-  // Samples share few missing-data patterns (complete, no FF, no FF/HO, ...): group them so
-  // the E-step costs one m x m factorization per pattern, not per sample.
+  // EM for a Gaussian with the PPCA covariance C = H H^T + s2 I and missing entries, on the
+  // complete-data sufficient statistics: the E-step fills each missing block with its
+  // conditional mean given the observed entries and adds its conditional covariance to S; the
+  // M-step is the closed-form PPCA of that S. The latent x* is integrated out analytically, so
+  // this converges in tens of iterations where the latent-variable EM (Tipping & Bishop §3.2)
+  // crawls when sigma^2 is small (measured: thousands of iterations, not converged).
+  // Samples share few missing patterns (no FF, no FF/HO, ...): group them.
   struct Pattern {
-    std::vector<Eigen::Index> rows, observed;
-    Eigen::MatrixXd Minv, S;  // M^-1 and sum over its rows of E[x x^T]
+    std::vector<Eigen::Index> rows, observed, missing;
   };
   std::vector<Pattern> patterns;
   {
@@ -109,83 +133,66 @@ PpcaResult ppca_em(const Eigen::MatrixXd& Y, int modes, const PpcaEmOptions& opt
       if (it == index.end()) {
         it = index.emplace(key, patterns.size()).first;
         Pattern p;
-        for (Eigen::Index d = 0; d < D; ++d)
-          if (obs(i, d)) p.observed.push_back(d);
+        for (Eigen::Index d = 0; d < D; ++d) (obs(i, d) ? p.observed : p.missing).push_back(d);
         patterns.push_back(std::move(p));
       }
       patterns[it->second].rows.push_back(i);
     }
   }
 
-  // Initialize from the closed form on mean-imputed data.
-  Eigen::VectorXd mu(D);
+  // Start: closed form on mean-imputed data.
+  Eigen::MatrixXd Yc = Y;
   for (Eigen::Index d = 0; d < D; ++d) {
     double s = 0;
     for (Eigen::Index i = 0; i < n; ++i)
       if (obs(i, d)) s += Y(i, d);
-    mu(d) = s / static_cast<double>(obs.col(d).count());
+    const double mean = s / static_cast<double>(obs.col(d).count());
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!obs(i, d)) Yc(i, d) = mean;
   }
-  Eigen::MatrixXd Yz = Y;  // missing entries set to 0 so they drop out of sums below
-  Eigen::MatrixXd Yimp = Y;
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index d = 0; d < D; ++d)
-      if (!obs(i, d)) {
-        Yimp(i, d) = mu(d);
-        Yz(i, d) = 0.0;
-      }
-  const Eigen::MatrixXd obs_d = obs.cast<double>();
-  const PpcaResult init = ppca_closed_form(Yimp, modes);
-  Eigen::MatrixXd W = init.H;
-  double sigma2 = init.sigma2;
-
-  Eigen::MatrixXd Ex(n, m);
-  double prev_ll = -std::numeric_limits<double>::infinity();
-  PpcaResult r;
+  PpcaResult r = ppca_closed_form(Yc, modes);
   r.converged = false;
   const double log2pi = std::log(2.0 * M_PI);
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  double prev_ll = -std::numeric_limits<double>::infinity();
   for (int it = 1; it <= options.max_iterations; ++it) {
-    // E-step on the observed entries of each sample; accumulate the observed log-likelihood
-    // with the matrix determinant lemma and Woodbury identity.
+    const Eigen::MatrixXd C =
+        r.H * r.H.transpose() + std::max(r.sigma2, options.min_sigma2) * Eigen::MatrixXd::Identity(D, D);
+    Eigen::MatrixXd S_extra = Eigen::MatrixXd::Zero(D, D);
     double ll = 0.0;
-    for (Pattern& p : patterns) {
+    for (const Pattern& p : patterns) {
       const auto no = static_cast<Eigen::Index>(p.observed.size());
-      Eigen::MatrixXd Wo(no, m);
-      for (Eigen::Index k = 0; k < no; ++k) Wo.row(k) = W.row(p.observed[static_cast<std::size_t>(k)]);
-      const Eigen::LDLT<Eigen::MatrixXd> Mf(Wo.transpose() * Wo + sigma2 * I);
-      p.Minv = Mf.solve(I);
-      const double logdetC = static_cast<double>(no - m) * std::log(sigma2) + Mf.vectorD().array().log().sum();
+      const auto nm = static_cast<Eigen::Index>(p.missing.size());
+      Eigen::MatrixXd Coo(no, no), Cmo(nm, no), Cmm(nm, nm);
+      for (Eigen::Index a = 0; a < no; ++a)
+        for (Eigen::Index b = 0; b < no; ++b) Coo(a, b) = C(p.observed[a], p.observed[b]);
+      for (Eigen::Index a = 0; a < nm; ++a) {
+        for (Eigen::Index b = 0; b < no; ++b) Cmo(a, b) = C(p.missing[a], p.observed[b]);
+        for (Eigen::Index b = 0; b < nm; ++b) Cmm(a, b) = C(p.missing[a], p.missing[b]);
+      }
+      const Eigen::LLT<Eigen::MatrixXd> Coo_f(Coo);
+      const double logdet = 2.0 * Coo_f.matrixL().toDenseMatrix().diagonal().array().log().sum();
       Eigen::MatrixXd E(static_cast<Eigen::Index>(p.rows.size()), no);  // centered observed data
-      for (std::size_t r_i = 0; r_i < p.rows.size(); ++r_i)
-        for (Eigen::Index k = 0; k < no; ++k) {
-          const Eigen::Index d = p.observed[static_cast<std::size_t>(k)];
-          E(static_cast<Eigen::Index>(r_i), k) = Y(p.rows[r_i], d) - mu(d);
-        }
-      const Eigen::MatrixXd WtY = E * Wo;  // rows: (W_o^T e)^T
-      const Eigen::MatrixXd X = WtY * p.Minv;
-      for (std::size_t r_i = 0; r_i < p.rows.size(); ++r_i) Ex.row(p.rows[r_i]) = X.row(static_cast<Eigen::Index>(r_i));
-      p.S = static_cast<double>(p.rows.size()) * sigma2 * p.Minv + X.transpose() * X;
-      const double quad = (E.squaredNorm() - (WtY.array() * X.array()).sum()) / sigma2;
-      ll += -0.5 * (static_cast<double>(p.rows.size()) * (static_cast<double>(no) * log2pi + logdetC) + quad);
+      for (std::size_t k = 0; k < p.rows.size(); ++k)
+        for (Eigen::Index a = 0; a < no; ++a) E(static_cast<Eigen::Index>(k), a) = Y(p.rows[k], p.observed[a]) - r.mean(p.observed[a]);
+      const Eigen::MatrixXd CinvE = Coo_f.solve(E.transpose());  // no x rows
+      ll += -0.5 * (static_cast<double>(p.rows.size()) * (static_cast<double>(no) * log2pi + logdet) +
+                    (E.transpose().array() * CinvE.array()).sum());
+      if (nm == 0) continue;
+      // Conditional mean and covariance of the missing block (Gaussian conditioning).
+      const Eigen::MatrixXd fill = Cmo * CinvE;  // nm x rows
+      for (std::size_t k = 0; k < p.rows.size(); ++k)
+        for (Eigen::Index a = 0; a < nm; ++a) Yc(p.rows[k], p.missing[a]) = r.mean(p.missing[a]) + fill(a, static_cast<Eigen::Index>(k));
+      const Eigen::MatrixXd cond = Cmm - Cmo * Coo_f.solve(Cmo.transpose());
+      for (Eigen::Index a = 0; a < nm; ++a)
+        for (Eigen::Index b = 0; b < nm; ++b)
+          S_extra(p.missing[a], p.missing[b]) += static_cast<double>(p.rows.size()) * cond(a, b);
     }
     ll /= static_cast<double>(n);
-    // M-step: means, then modes per dimension from the patterns observing it, then sigma^2.
-    const Eigen::MatrixXd WEx = Ex * W.transpose();  // n x D
-    for (Eigen::Index d = 0; d < D; ++d) {
-      mu(d) = (obs_d.col(d).array() * (Yz.col(d) - WEx.col(d)).array()).sum() / obs_d.col(d).sum();
-    }
-    const Eigen::MatrixXd Ec = (Yz.rowwise() - mu.transpose()).cwiseProduct(obs_d);  // 0 where missing
-    const Eigen::MatrixXd B = Ec.transpose() * Ex;                                       // D x m
-    double sse = 0.0;
-    for (Eigen::Index d = 0; d < D; ++d) {
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, m);
-      for (const Pattern& p : patterns)
-        if (obs(p.rows.front(), d)) A += p.S;
-      if (m > 0) W.row(d) = A.ldlt().solve(B.row(d).transpose()).transpose();
-      const Eigen::RowVectorXd w = W.row(d);
-      sse += Ec.col(d).squaredNorm() - 2.0 * w.dot(B.row(d)) + (w * A * w.transpose())(0, 0);
-    }
-    sigma2 = std::max(sse / obs_d.sum(), options.min_sigma2);
+    // M-step on the expected sufficient statistics.
+    r.mean = Yc.colwise().mean().transpose();
+    const Eigen::MatrixXd centered = Yc.rowwise() - r.mean.transpose();
+    const Eigen::MatrixXd S = (centered.transpose() * centered + S_extra) / static_cast<double>(n);
+    ppca_from_covariance(S, modes, r);
     r.iterations = it;
     r.log_likelihood = ll;
     if (std::abs(ll - prev_ll) <= options.tolerance * std::max(1.0, std::abs(ll))) {
@@ -195,29 +202,21 @@ PpcaResult ppca_em(const Eigen::MatrixXd& Y, int modes, const PpcaEmOptions& opt
     prev_ll = ll;
   }
 
-  // Rotate to principal axes: W = U S V^T -> U S; scores rotate by V.
-  r.mean = mu;
-  r.sigma2 = sigma2;
-  if (m > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    r.H = svd.matrixU() * svd.singularValues().asDiagonal();
-    Eigen::MatrixXd V = svd.matrixV();
-    // Keep the sign fix consistent between H and the scores.
-    for (Eigen::Index j = 0; j < m; ++j) {
-      Eigen::Index imax = 0;
-      r.H.col(j).cwiseAbs().maxCoeff(&imax);
-      if (r.H(imax, j) < 0) {
-        r.H.col(j) *= -1.0;
-        V.col(j) *= -1.0;
+  // Posterior means of x* from the observed entries only: E[x|y_O] = M^-1 H_O^T (y_O - mu_O).
+  r.scores.resize(n, modes);
+  if (modes > 0) {
+    for (const Pattern& p : patterns) {
+      const auto no = static_cast<Eigen::Index>(p.observed.size());
+      Eigen::MatrixXd Ho(no, modes);
+      for (Eigen::Index a = 0; a < no; ++a) Ho.row(a) = r.H.row(p.observed[a]);
+      const Eigen::MatrixXd M = Ho.transpose() * Ho + r.sigma2 * Eigen::MatrixXd::Identity(modes, modes);
+      const Eigen::LDLT<Eigen::MatrixXd> Mf(M);
+      for (Eigen::Index row : p.rows) {
+        Eigen::VectorXd e(no);
+        for (Eigen::Index a = 0; a < no; ++a) e(a) = Y(row, p.observed[a]) - r.mean(p.observed[a]);
+        r.scores.row(row) = Mf.solve(Ho.transpose() * e).transpose();
       }
     }
-    r.scores = Ex * V;
-    const double total = r.H.squaredNorm() + static_cast<double>(D) * sigma2;
-    r.explained_variance = (svd.singularValues().array().square() + sigma2) / total;
-  } else {
-    r.H.resize(D, 0);
-    r.scores.resize(n, 0);
-    r.explained_variance.resize(0);
   }
   return r;
 }

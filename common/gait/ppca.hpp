@@ -29,7 +29,7 @@ struct PpcaResult {
 };
 
 struct PpcaEmOptions {
-  int max_iterations = 5000;
+  int max_iterations = 1000;
   double tolerance = 1e-8;  ///< relative change of the per-sample log-likelihood
   double min_sigma2 = 1e-12;
 };

@@ -71,6 +71,7 @@ std::string TrainingReport::summary() const {
   o << "trials " << trials << ", subjects " << subjects << ", strides used " << (strides_left + strides_right)
     << " (L " << strides_left << ", R " << strides_right << ") of " << segmentation.candidates << " candidates";
   for (const auto& [reason, n] : segmentation.rejected) o << "\n  rejected " << n << ": " << reason;
+  for (const auto& [trial, why] : trials_rejected) o << "\n  trial " << trial << " not used: " << why;
   o << "\n  strides without FF " << missing_ff << ", HO " << missing_ho << ", TO " << missing_to;
   o << "\n  PPCA " << (used_em ? "EM with missing entries" : "closed form");
   if (used_em) o << " (" << em_iterations << " iterations" << (em_converged ? "" : ", NOT converged") << ")";
@@ -92,9 +93,22 @@ StrideMatrix build_stride_matrix(const Dataset& data, const TrainingConfig& cfg,
     }
     SegmentationReport seg;
     const std::vector<Stride> strides = segment_strides(trial, ti, cfg.strides, seg);
+    if (strides.empty()) {
+      report.segmentation.merge(seg);
+      continue;
+    }
+    Kinematics kin;
+    try {
+      kin = compute_kinematics(trial, cfg.filter);
+    } catch (const std::invalid_argument& e) {
+      // e.g. a rate below twice the cutoff: reject this trial, with its reason, not the dataset.
+      report.trials_rejected[trial.trial_name] = e.what();
+      seg.rejected["trial cannot be filtered"] += seg.used;
+      seg.used = 0;
+      report.segmentation.merge(seg);
+      continue;
+    }
     report.segmentation.merge(seg);
-    if (strides.empty()) continue;
-    const Kinematics kin = compute_kinematics(trial, cfg.filter);
     for (const Stride& st : strides) {
       const double T = st.stride_time_s();
       Eigen::VectorXd y(3 * d + 3);

@@ -4,6 +4,7 @@
 /// PPCA (eq. 6–7) -> Fourier model (eq. 11–15).
 
 #include <functional>
+#include <map>
 #include <string>
 
 #include "data/preprocess.hpp"
@@ -28,6 +29,7 @@ struct TrainingReport {
   int strides_left = 0;
   int strides_right = 0;
   SegmentationReport segmentation;
+  std::map<std::string, std::string> trials_rejected;  ///< trial name -> why it could not be used
   int missing_ff = 0, missing_ho = 0, missing_to = 0;
   bool used_em = false;
   int em_iterations = 0;

@@ -178,3 +178,46 @@ TEST(Estimator, RejectsBadConfigNamingTheKey) {
 
 }  // namespace
 }  // namespace gaitcast
+
+namespace gaitcast {
+namespace {
+
+/// Detected events (paper §VI) pull a wrong phase belief towards the truth.
+TEST(Estimator, EventMeasurementsCorrectThePhase) {
+  auto model = test_model(3);
+  const Eigen::VectorXd xs = Eigen::VectorXd::Constant(3, 0.2);
+  const auto w = make_model_walk(*model, xs, 3.0, 100.0, [](double) { return 1.0; }, 0.0, 0.5, 0.3, 5);
+  const int n = state_size(3);
+  auto run = [&](bool with_events) {
+    EstimatorConfig cfg;
+    GaitEstimator est(model, cfg);
+    Eigen::VectorXd x0(n);
+    x0 << 1.0, 0.06, 0.5, xs;  // phase belief 0.06 cycles ahead of the truth (0.0)
+    Eigen::MatrixXd P0 = Eigen::MatrixXd::Identity(n, n) * 0.01;
+    P0(kIdxSl, kIdxSl) = 0.05 * 0.05;
+    est.start_from(-0.01, x0, P0);
+    double err = 0.0;
+    for (std::size_t i = 0; i < w.samples.size(); ++i) {
+      est.step(w.samples[i]);
+      // A foot switch reports left IC when the true phase crosses an integer.
+      if (with_events && i > 0 && std::floor(w.s_l[i]) > std::floor(w.s_l[i - 1])) {
+        EXPECT_TRUE(est.observe_event({w.samples[i].t_s, Leg::Left, GaitEvent::IC}));
+      }
+      if (w.samples[i].t_s > 0.5 && w.samples[i].t_s < 1.5) err = std::max(err, std::abs(phase_error(est.estimate().s_l(), w.s_l[i])));
+    }
+    return err;
+  };
+  const double without = run(false), with = run(true);
+  EXPECT_LT(with, without);
+  EXPECT_LT(with, 0.02);
+}
+
+TEST(Estimator, EventMeasurementRefusedWhenNotTracking) {
+  auto model = test_model(2);
+  GaitEstimator est(model, EstimatorConfig{});
+  EXPECT_FALSE(est.observe_event({0.1, Leg::Right, GaitEvent::TO}));
+  EXPECT_EQ(est.events_rejected(), 1u);
+}
+
+}  // namespace
+}  // namespace gaitcast

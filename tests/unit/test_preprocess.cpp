@@ -44,7 +44,7 @@ TEST(Filter, SineBelowCutoffPassesWithoutPhaseLag) {
   const Eigen::MatrixXd y = zero_lag_lowpass(x, fs, FilterConfig{});
   const auto [amp, phase] = amplitude_phase(y, 1.0, fs, 120, 1080);
   EXPECT_LT(std::fabs(amp - 2.0) / 2.0, 0.01);
-  EXPECT_NEAR(amp / 2.0, expected_gain(1.0, 6.0, fs, 2), 1e-4);
+  EXPECT_NEAR(amp / 2.0, expected_gain(1.0, FilterConfig{}.cutoff_hz, fs, 2), 1e-4);
   EXPECT_NEAR(phase, 0.3, 1e-4) << "zero phase lag";
   // Edges too: odd reflection and steady-state start keep the error small there.
   EXPECT_LT((y - x).cwiseAbs().maxCoeff(), 0.02 * 2.0);
@@ -57,7 +57,7 @@ TEST(Filter, GainMatchesTheDocumentedDesign) {
     cfg.order = order;
     for (const double f : {3.0, 6.0, 12.0}) {
       const Eigen::MatrixXd y = zero_lag_lowpass(sine(f, fs, 2400), fs, cfg);
-      EXPECT_NEAR(amplitude_phase(y, f, fs, 240, 2160).first, expected_gain(f, 6.0, fs, order), 2e-3)
+      EXPECT_NEAR(amplitude_phase(y, f, fs, 240, 2160).first, expected_gain(f, cfg.cutoff_hz, fs, order), 2e-3)
           << "order " << order << ", " << f << " Hz";
     }
   }
@@ -70,7 +70,7 @@ TEST(Filter, ThirtyHertzIsAttenuated) {
   Eigen::MatrixXd x = sine(1.0, fs, 1200) + sine(30.0, fs, 1200, 0.5, 0.0);
   const Eigen::MatrixXd y = zero_lag_lowpass(x, fs, FilterConfig{});
   const double remaining = amplitude_phase(y, 30.0, fs, 120, 1080).first / 0.5;
-  EXPECT_LT(remaining, 1e-3);  // design value 6.3e-4 (-64 dB) at 120 Hz
+  EXPECT_LT(remaining, 3e-3);  // design value 2.0e-3 (-54 dB) at 120 Hz with the 8 Hz default
   EXPECT_NEAR(amplitude_phase(y, 1.0, fs, 120, 1080).first, 1.0, 0.01);
 }
 

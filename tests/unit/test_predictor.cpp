@@ -1,0 +1,137 @@
+// Prediction identities (paper eq. 31-36) and their uncertainties.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <memory>
+#include <random>
+
+#include "gait/predictor.hpp"
+#include "model_fixture.hpp"
+
+namespace gaitcast {
+namespace {
+
+GaitEstimate make_estimate(const GaitModel& model, double v, double sl, double ds) {
+  GaitEstimate e;
+  const int n = state_size(model.modes());
+  e.t_s = 10.0;
+  e.mode = EstimatorMode::Tracking;
+  e.x = Eigen::VectorXd::Zero(n);
+  e.x(kIdxV) = v;
+  e.x(kIdxSl) = sl;
+  e.x(kIdxDs) = ds;
+  for (int i = 0; i < model.modes(); ++i) e.x(kIdxLatent + i) = 0.3 * (i % 3 - 1);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n) * 0.01;
+  e.P = A * A.transpose() + 1e-5 * Eigen::MatrixXd::Identity(n, n);
+  return e;
+}
+
+/// Velocity, acceleration and jerk are the time derivatives of the predicted angle (d/dt = v d/ds).
+TEST(Predictor, SignalsAreConsistentTimeDerivatives) {
+  const GaitModel model = testing::make_random_model(4, 7, 9);
+  const Predictor pred(model);
+  const GaitEstimate e = make_estimate(model, 0.9, 3.37, 0.49);
+  const Vector6 angle_now = Vector6::LinSpaced(-0.2, 0.3);
+  const double h = 1e-5;
+  HorizonPrediction a, b, c;
+  for (double horizon : {0.0, 0.05, 0.4, 1.3}) {
+    pred.predict(e, angle_now, horizon, a);
+    pred.predict(e, angle_now, horizon + h, b);
+    pred.predict(e, angle_now, horizon - h, c);
+    for (int ch = 0; ch < kChannels; ++ch) {
+      const auto& A = a.channel[static_cast<std::size_t>(ch)];
+      const auto& B = b.channel[static_cast<std::size_t>(ch)];
+      const auto& C = c.channel[static_cast<std::size_t>(ch)];
+      EXPECT_NEAR((B.angle.value - C.angle.value) / (2 * h), A.velocity.value, 1e-5 * (1 + std::abs(A.velocity.value)));
+      EXPECT_NEAR((B.velocity.value - C.velocity.value) / (2 * h), A.acceleration.value,
+                  1e-4 * (1 + std::abs(A.acceleration.value)));
+      EXPECT_NEAR((B.acceleration.value - C.acceleration.value) / (2 * h), A.jerk.value,
+                  1e-3 * (1 + std::abs(A.jerk.value)));
+    }
+  }
+  // At horizon 0 the angle is the integration constant (the measured angle now).
+  pred.predict(e, angle_now, 0.0, a);
+  for (int ch = 0; ch < kChannels; ++ch) EXPECT_NEAR(a.channel[static_cast<std::size_t>(ch)].angle.value, angle_now(ch), 1e-12);
+}
+
+/// The std of a prediction equals the linearized propagation of P: compare with the spread of
+/// predictions from states sampled from N(x, P).
+TEST(Predictor, StandardDeviationMatchesMonteCarlo) {
+  const GaitModel model = testing::make_random_model(3, 6, 4);
+  Predictor pred(model);
+  GaitEstimate e = make_estimate(model, 0.95, 0.2, 0.5);
+  e.P *= 0.01;  // small, so linearization holds
+  const Eigen::LLT<Eigen::MatrixXd> llt(e.P);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  HorizonPrediction mean_pred, p;
+  EventPrediction ev_mean, ev;
+  pred.predict(e, Vector6::Zero(), 0.3, mean_pred);
+  pred.predict_events(e, EventRule::NextCycle, ev_mean);
+  const int N = 4000;
+  double sum_sq_angle = 0, sum_sq_acc = 0, sum_sq_to = 0;
+  for (int k = 0; k < N; ++k) {
+    GaitEstimate s = e;
+    Eigen::VectorXd z(e.x.size());
+    for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = n01(rng);
+    s.x = e.x + llt.matrixL() * z;
+    pred.predict(s, Vector6::Zero(), 0.3, p);
+    pred.predict_events(s, EventRule::NextCycle, ev);
+    sum_sq_angle += std::pow(p.channel[1].angle.value - mean_pred.channel[1].angle.value, 2);
+    // Channel 3: its acceleration gradient is far from zero here, so the linearization
+    // dominates (where first-order terms nearly cancel, second-order ones take over).
+    sum_sq_acc += std::pow(p.channel[3].acceleration.value - mean_pred.channel[3].acceleration.value, 2);
+    sum_sq_to += std::pow(ev.legs[0][3].time_to_s - ev_mean.legs[0][3].time_to_s, 2);
+  }
+  // Model noise terms are not part of the state spread: compare only the state part.
+  const double angle_model = model.sigma2() * 0.95 * 0.3 / model.hyperparameters().points;
+  const double to_model = model.event_noise_variance(GaitEvent::TO) / (0.95 * 0.95);
+  EXPECT_NEAR(std::sqrt(sum_sq_angle / N), std::sqrt(std::pow(mean_pred.channel[1].angle.std, 2) - angle_model),
+              0.05 * mean_pred.channel[1].angle.std);
+  EXPECT_NEAR(std::sqrt(sum_sq_acc / N), mean_pred.channel[3].acceleration.std, 0.05 * mean_pred.channel[3].acceleration.std);
+  EXPECT_NEAR(std::sqrt(sum_sq_to / N), std::sqrt(std::pow(ev_mean.legs[0][3].std_s, 2) - to_model),
+              0.05 * ev_mean.legs[0][3].std_s);
+}
+
+/// eq. (36) jumps a whole cycle once the model phase passes the event; the grace rule reports
+/// the event as just overdue instead.
+TEST(Predictor, EventRules) {
+  const GaitModel model = testing::make_random_model(0, 5, 2);  // mean-only: s_TO = 0.63
+  const Predictor pred(model, PredictorConfig{EventRule::Grace, 0.1});
+  EventPrediction ep;
+  // Left leg phase 0.60: TO 0.03 cycles ahead under both rules.
+  GaitEstimate e = make_estimate(model, 1.0, 7.60, 0.5);
+  pred.predict_events(e, EventRule::NextCycle, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.03, 1e-12);
+  pred.predict_events(e, EventRule::Grace, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.03, 1e-12);
+  // Phase 0.65: just past TO. eq. (36): next cycle (0.98 s); grace: overdue by 0.02 s.
+  e.x(kIdxSl) = 7.65;
+  pred.predict_events(e, EventRule::NextCycle, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.98, 1e-12);
+  pred.predict_events(e, EventRule::Grace, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, -0.02, 1e-12);
+  // Beyond the grace (0.80 > 0.63 + 0.1): next cycle under both.
+  e.x(kIdxSl) = 7.80;
+  pred.predict_events(e, EventRule::Grace, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.83, 1e-12);
+  // IC is at phase 0; the right leg's phase is s_l - ds = 7.30.
+  pred.predict_events(e, EventRule::NextCycle, ep);
+  EXPECT_NEAR(ep.legs[0][0].time_to_s, 0.20, 1e-12);
+  EXPECT_NEAR(ep.legs[1][0].time_to_s, 0.70, 1e-12);
+  EXPECT_NEAR(ep.legs[1][0].at_s, e.t_s + 0.70, 1e-12);
+  // Time scales with 1/v.
+  e.x(kIdxV) = 0.5;
+  pred.predict_events(e, EventRule::NextCycle, ep);
+  EXPECT_NEAR(ep.legs[1][0].time_to_s, 1.40, 1e-12);
+}
+
+TEST(Predictor, RejectsBadConfig) {
+  const GaitModel model = testing::make_random_model(1, 3);
+  EXPECT_THROW(Predictor(model, PredictorConfig{EventRule::Grace, 0.7}), std::invalid_argument);
+  EXPECT_EQ(parse_event_rule("next-cycle"), EventRule::NextCycle);
+  EXPECT_THROW(parse_event_rule("soon"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gaitcast
