@@ -40,16 +40,11 @@ Eigen::MatrixXd complete_scores(const Eigen::MatrixXd& Y, const Eigen::MatrixXd&
   return M.ldlt().solve(H.transpose() * centered.transpose()).transpose();
 }
 
-}  // namespace
-
-PpcaResult ppca_closed_form(const Eigen::MatrixXd& Y, int modes) {
-  check_shape(Y, modes);
-  if (!Y.allFinite()) throw std::invalid_argument("ppca_closed_form: data has NaN/Inf entries (use ppca_em)");
-  const Eigen::Index n = Y.rows(), D = Y.cols();
-  PpcaResult r;
-  r.mean = Y.colwise().mean().transpose();
-  const Eigen::MatrixXd centered = Y.rowwise() - r.mean.transpose();
-  const Eigen::MatrixXd S = centered.transpose() * centered / static_cast<double>(n);  // ML covariance
+/// Closed-form ML PPCA of a covariance S (Tipping & Bishop 1999, eq. 7–8 there): H, sigma^2 and
+/// the explained variance into r; returns the eigenvalues, descending. Also the M-step of the
+/// missing-data EM.
+Eigen::VectorXd ppca_from_covariance(const Eigen::MatrixXd& S, int modes, PpcaResult& r) {
+  const Eigen::Index D = S.rows();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
   // Eigen sorts ascending; reverse to descending.
   const Eigen::VectorXd lambda = eig.eigenvalues().reverse().cwiseMax(0.0);
@@ -63,6 +58,20 @@ PpcaResult ppca_closed_form(const Eigen::MatrixXd& Y, int modes) {
     r.explained_variance(j) = total > 0 ? lambda(j) / total : 0.0;
   }
   fix_signs(r.H);
+  return lambda;
+}
+
+}  // namespace
+
+PpcaResult ppca_closed_form(const Eigen::MatrixXd& Y, int modes) {
+  check_shape(Y, modes);
+  if (!Y.allFinite()) throw std::invalid_argument("ppca_closed_form: data has NaN/Inf entries (use ppca_em)");
+  const Eigen::Index n = Y.rows(), D = Y.cols();
+  PpcaResult r;
+  r.mean = Y.colwise().mean().transpose();
+  const Eigen::MatrixXd centered = Y.rowwise() - r.mean.transpose();
+  const Eigen::MatrixXd S = centered.transpose() * centered / static_cast<double>(n);  // ML covariance
+  const Eigen::VectorXd lambda = ppca_from_covariance(S, modes, r);
   r.scores = complete_scores(Y, r.H, r.mean, r.sigma2);
   // Log-likelihood per sample: -0.5 (D log 2pi + log|C| + tr(C^-1 S)), C = H H^T + sigma^2 I.
   double logdet = 0.0, trace_term = 0.0;
@@ -74,27 +83,6 @@ PpcaResult ppca_closed_form(const Eigen::MatrixXd& Y, int modes) {
   r.log_likelihood = -0.5 * (static_cast<double>(D) * std::log(2.0 * M_PI) + logdet + trace_term);
   return r;
 }
-
-namespace {
-
-/// Closed-form ML PPCA from a mean and a covariance (the M-step of the missing-data EM).
-void ppca_from_covariance(const Eigen::MatrixXd& S, int modes, PpcaResult& r) {
-  const Eigen::Index D = S.rows();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
-  const Eigen::VectorXd lambda = eig.eigenvalues().reverse().cwiseMax(0.0);
-  const Eigen::MatrixXd U = eig.eigenvectors().rowwise().reverse();
-  const double total = lambda.sum();
-  r.sigma2 = std::max(lambda.tail(D - modes).sum() / static_cast<double>(D - modes), 1e-12);
-  r.H.resize(D, modes);
-  r.explained_variance.resize(modes);
-  for (int j = 0; j < modes; ++j) {
-    r.H.col(j) = U.col(j) * std::sqrt(std::max(lambda(j) - r.sigma2, 0.0));
-    r.explained_variance(j) = total > 0 ? lambda(j) / total : 0.0;
-  }
-  fix_signs(r.H);
-}
-
-}  // namespace
 
 PpcaResult ppca_em(const Eigen::MatrixXd& Y, int modes, const PpcaEmOptions& options) {
   check_shape(Y, modes);
