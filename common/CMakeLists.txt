@@ -35,3 +35,5 @@ if(GAITCAST_BUILD_DDS)
   add_subdirectory(dds)
   add_subdirectory(runtime)
 endif()
+
+add_subdirectory(validation)

@@ -97,6 +97,7 @@ void GaitEstimator::reset() {
   nonconforming_steps_ = 0;
   solver_failures_ = 0;
   nis_pos_ = nis_count_ = 0;
+  nis_baseline_ = 0.0;
   pending_reinit_ = pending_diverged_ = false;
   est_ = GaitEstimate{};
   est_.x = Eigen::VectorXd::Zero(n_);
@@ -153,13 +154,14 @@ SampleVerdict GaitEstimator::step(const VelocitySample& sample) {
   have_last_ = true;
   ++est_.steps;
 
-  // The start-up buffer always holds the most recent init_window_s, so a re-initialization
-  // can lock on again at once.
-  if (init_buffer_.size() == init_buffer_.capacity() ||
-      (!init_buffer_.empty() && sample.t_s - init_buffer_.front().t_s > cfg_.init_window_s + 1e-9)) {
+  // The start-up buffer always holds the most recent init_window_s (at least), so a
+  // re-initialization can lock on again at once. The oldest sample goes only while the rest
+  // still spans init_window_s, whatever the sample rate.
+  if (init_buffer_.size() == init_buffer_.capacity()) init_buffer_.erase(init_buffer_.begin());
+  init_buffer_.push_back(sample);
+  while (init_buffer_.size() > 2 && sample.t_s - init_buffer_[1].t_s >= cfg_.init_window_s) {
     init_buffer_.erase(init_buffer_.begin());
   }
-  init_buffer_.push_back(sample);
 
   if (est_.mode == EstimatorMode::Tracking) {
     track(sample, false);
@@ -171,7 +173,7 @@ SampleVerdict GaitEstimator::step(const VelocitySample& sample) {
     if (est_.mode == EstimatorMode::WaitingForData) est_.mode = EstimatorMode::Initializing;
     est_.t_s = sample.t_s;
     const double span = init_buffer_.back().t_s - init_buffer_.front().t_s;
-    if (span >= cfg_.init_window_s - 0.5 * cfg_.sample_time_s) initialize_from_buffer();
+    if (span >= cfg_.init_window_s) initialize_from_buffer();
   }
   return SampleVerdict::Accepted;
 }
@@ -187,6 +189,7 @@ void GaitEstimator::start_initialization(bool diverged) {
   nonconforming_steps_ = 0;
   solver_failures_ = 0;
   nis_pos_ = nis_count_ = 0;
+  nis_baseline_ = 0.0;
   pending_reinit_ = pending_diverged_ = false;
   arrival_.set_process_noise_scale(1.0);
 }
@@ -266,6 +269,10 @@ void GaitEstimator::solve_window() {
       solver = std::make_unique<SlsqpSolver>(dim, cfg_);
       solver->set_bounds(lower_.replicate(count + 1, 1), upper_.replicate(count + 1, 1));
       solver->set_max_evaluations(cfg_.max_evaluations_full);
+      // Consecutive states are tied by Q^-1 (~1e7-1e8): diagonal scaling leaves that coupling,
+      // SLSQP's first steps are tiny, and xtol would stop it there (measured: cost 300 instead
+      // of 4). Stop on ftol and the cap only.
+      solver->set_xtol_rel(0.0);
     }
     wd_.meas_weight = 1.0 / measurement_variance(Xhat_(count * n_ + kIdxV));
     full_.set_data(&wd_);
@@ -352,7 +359,16 @@ void GaitEstimator::update_conformance(const VelocitySample& s) {
   }
   est_.nis_window_per_dof = dofs > 0 ? sum / dofs : 0.0;
   est_.conforming = est_.nis_window_per_dof <= cfg_.divergence_nis_per_dof;
-  arrival_.set_process_noise_scale(est_.nis_window_per_dof > cfg_.adapt_nis_per_dof ? cfg_.adapt_q_factor : 1.0);
+  // Adaptive process noise against the subject's own NIS level (see EstimatorConfig).
+  const double nisw = est_.nis_window_per_dof;
+  if (nis_count_ == cfg_.nis_window && nis_baseline_ <= 0.0) nis_baseline_ = nisw;  // first full window
+  const bool adapting = nis_baseline_ > 0.0 && nisw > cfg_.adapt_nis_per_dof && nisw > cfg_.adapt_ratio * nis_baseline_;
+  if (nis_baseline_ > 0.0 && !adapting) {
+    const double alpha = std::min(1.0, std::max(tau, 0.0) / cfg_.adapt_baseline_s);
+    nis_baseline_ += alpha * (nisw - nis_baseline_);
+  }
+  arrival_.set_process_noise_scale(adapting ? cfg_.adapt_q_factor : 1.0);
+  est_.variance_scale = std::clamp(nis_baseline_ > 0.0 ? nis_baseline_ : nisw, 1.0, cfg_.max_variance_scale);
   nonconforming_steps_ = est_.conforming ? 0 : nonconforming_steps_ + 1;
   if (nonconforming_steps_ >= cfg_.divergence_steps) {
     pending_reinit_ = true;

@@ -117,6 +117,7 @@ class GaitEstimator {
   std::vector<int> dof_ring_;
   int nis_pos_ = 0, nis_count_ = 0;
   int nonconforming_steps_ = 0;
+  double nis_baseline_ = 0.0;  // slow average of the windowed NIS per dof (0 = not yet known)
   int solver_failures_ = 0;
   double last_t_ = 0.0;
   bool have_last_ = false;

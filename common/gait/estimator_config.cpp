@@ -57,6 +57,9 @@ void validate(const EstimatorConfig& c) {
   check(pos(c.divergence_nis_per_dof), "divergence_nis_per_dof", c.divergence_nis_per_dof, "> 0");
   check(c.divergence_steps >= 1, "divergence_steps", c.divergence_steps, ">= 1");
   check(pos(c.adapt_nis_per_dof), "adapt_nis_per_dof", c.adapt_nis_per_dof, "> 0");
+  check(std::isfinite(c.adapt_ratio) && c.adapt_ratio >= 1, "adapt_ratio", c.adapt_ratio, ">= 1");
+  check(pos(c.adapt_baseline_s), "adapt_baseline_s", c.adapt_baseline_s, "> 0 s");
+  check(std::isfinite(c.max_variance_scale) && c.max_variance_scale >= 1, "max_variance_scale", c.max_variance_scale, ">= 1");
   check(std::isfinite(c.adapt_q_factor) && c.adapt_q_factor >= 1 && c.adapt_q_factor <= 1e6, "adapt_q_factor",
         c.adapt_q_factor, "[1, 1e6]");
   check(pos(c.gap_reset_s), "gap_reset_s", c.gap_reset_s, "> 0 s");

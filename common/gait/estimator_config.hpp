@@ -34,12 +34,18 @@ struct EstimatorConfig {
   double velocity_noise_std = 0.05;
 
   // Process noise per nominal sample (eq. 26, Table II); scaled by elapsed time / sample_time_s.
-  double q_v = 1e-6;    ///< Q_v, s^-2
-  /// Q_sl = Q_sr. Table II has 1e-6; on synthetic walks with known truth that lets the phase
-  /// random walk absorb a 2 % bias of v (amplitude and speed are confounded in eq. 29), while
-  /// 1e-7 keeps v within 0.8 % and the phase error at 0.1 % (tests/unit/test_estimator_synth).
-  double q_s = 1e-7;
-  double q_x = 1e-6;    ///< Q_x (per latent variable)
+  // Table II has q_v = q_s = q_x = 1e-6, "determined manually, by order of magnitude" on the
+  // paper's treadmill data. Measured here instead:
+  // - q_s: with 1e-6 the phase random walk absorbs a 2 % bias of v on synthetic walks with known
+  //   truth (amplitude and speed are confounded in eq. 29); 1e-7 keeps v within 0.8 %.
+  // - all three 10x lower again (q_v = q_x = 1e-7, q_s = 1e-8): leave-one-subject-out on
+  //   cmu-walk, knee velocity error std 6.3/10.0/13.5 -> 5.9/8.5/12.2 % at A/B/C, event IQRs
+  //   down 10-25 %, latent model better than the mean-only one (median std ratio 1.01 -> 0.92).
+  //   Short overground trials give the estimator little time; sudden changes are followed by
+  //   the adaptive boost below instead.
+  double q_v = 1e-7;  ///< Q_v, s^-2
+  double q_s = 1e-8;  ///< Q_sl = Q_sr
+  double q_x = 1e-7;  ///< Q_x (per latent variable)
 
   // Bounds (eq. 22–24, Table II).
   double latent_bound = 5.0;  ///< |x*_i| <= latent_bound
@@ -81,12 +87,20 @@ struct EstimatorConfig {
   double divergence_nis_per_dof = 30.0;  ///< windowed NIS / dof above this counts as non-conforming
   int divergence_steps = 30;        ///< consecutive non-conforming steps that trigger re-initialization
 
-  /// Adaptive process noise: while the windowed NIS per dof exceeds adapt_nis_per_dof (under
-  /// the model it is chi-square/dof with 6 x nis_window dof: 1 +- 0.12 at the defaults), the
-  /// process noise of v and s_l/s_r is multiplied by adapt_q_factor so a sudden change of
-  /// speed is followed within a stride instead of several (1 disables).
+  /// Adaptive process noise: while the windowed NIS per dof exceeds both adapt_nis_per_dof
+  /// (under the model it is chi-square/dof with 6 x nis_window dof: 1 +- 0.12 at the defaults)
+  /// and adapt_ratio times its own slow baseline (an average over adapt_baseline_s while not
+  /// adapting), the process noise of v and s_l/s_r is multiplied by adapt_q_factor, so a sudden
+  /// change of speed is followed within a stride instead of several (1 disables). The relative
+  /// test matters on real data: there the NIS sits at ~3 per dof for a well-tracked subject
+  /// (the model's sigma^2 is the population's, not this subject's), and an absolute threshold
+  /// kept the boost on 79-100 % of the time, trading the latent model's accuracy away.
   double adapt_nis_per_dof = 1.5;
+  double adapt_ratio = 3.0;
+  double adapt_baseline_s = 5.0;
   double adapt_q_factor = 100.0;
+  /// Upper limit of GaitEstimate::variance_scale (the NIS baseline used to widen predictions).
+  double max_variance_scale = 25.0;
 
   // Gaps between samples.
   double gap_reset_s = 0.75;  ///< a gap longer than this re-initializes the estimator

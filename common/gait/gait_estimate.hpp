@@ -26,6 +26,12 @@ struct GaitEstimate {
   int nis_dof = 0;
   double nis_window_per_dof = 0.0;
   bool conforming = true;        ///< nis_window_per_dof below the divergence threshold
+  /// Factor (>= 1) by which prediction variances are scaled: the slow baseline of the NIS per
+  /// dof. Under a correctly scaled model it is 1; when a subject's innovations are c times
+  /// larger than R predicts (the model's sigma^2 is the population's), P is c times too
+  /// optimistic, and so is everything predicted from it (measured: 95 % intervals covered
+  /// 40-60 % on held-out subjects without it). P itself stays the MHE's.
+  double variance_scale = 1.0;
   bool reinitialized = false;    ///< the estimator restarted its start-up on this step
   bool diverged = false;         ///< ... because the measurements stopped conforming
   bool after_gap = false;        ///< a gap longer than 1.5 sample times preceded this sample

@@ -95,7 +95,7 @@ std::string model_to_json(const GaitModel& model) {
   for (int e = 0; e < kModelEvents; ++e) {
     j["events"][kEventKeys[e]] = {{"available", model.event_available()[static_cast<std::size_t>(e)]},
                                   {"mean", model.event_mean()(e)},
-                                  {"modes", vec(model.event_modes().row(e).transpose())}};
+                                  {"modes", m > 0 ? vec(model.event_modes().row(e).transpose()) : json::array()}};
   }
   const auto& st = model.stats();
   j["training"] = {{"stride_time_s", {{"min", st.stride_time_min_s}, {"max", st.stride_time_max_s}, {"mean", st.stride_time_mean_s}}},
@@ -182,7 +182,10 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
     if (!a.is_boolean()) r.fail(p + "/available", "expected true/false");
     avail[static_cast<std::size_t>(e)] = a.get<bool>();
     Eb(e) = r.number(ej, p, "mean");
-    EH.row(e) = r.vector(ej, p, "modes", m).transpose();
+    const Eigen::VectorXd event_modes = r.vector(ej, p, "modes", m);
+    // Not for m = 0: Eigen forms the row of a 3 x 0 matrix by offsetting its null data pointer
+    // (undefined behaviour, found by fuzzing: tests/fuzz/regressions/model_json).
+    if (m > 0) EH.row(e) = event_modes.transpose();
   }
   ModelTrainingStats st;
   const json& tj = r.at(j, "", "training");

@@ -12,7 +12,8 @@
 /// Standard deviations: sigma_g^2 = grad g P grad g^T, plus the model's own noise where it is
 /// defined: v^2 sigma^2 for velocities (eq. 28), sigma^2 v h / d for angles (the PPCA residual,
 /// correlated over one of d points, integrated over the horizon h), sigma^2 / w_ev^2 / v^2 for
-/// event times (eq. 14). Accelerations and jerks carry the state part only.
+/// event times (eq. 14). Accelerations and jerks carry the state part only. All variances are
+/// multiplied by the estimate's variance_scale (>= 1, the NIS baseline; see gait_estimate.hpp).
 
 #include <array>
 

@@ -56,6 +56,7 @@ void SlsqpSolver::apply_bounds() {
 }
 
 void SlsqpSolver::set_max_evaluations(int n) { opt_->set_maxeval(n); }
+void SlsqpSolver::set_xtol_rel(double tol) { opt_->set_xtol_rel(tol); }
 
 double SlsqpSolver::objective(unsigned n, const double* y, double* grad, void* data) {
   auto* self = static_cast<SlsqpSolver*>(data);
@@ -121,7 +122,11 @@ SolveResult SlsqpSolver::solve(WindowProblem& problem, Eigen::Ref<Eigen::VectorX
   r.evaluations = evals_;
   // Keep the best point seen: on success it is the returned point or better.
   if (std::isfinite(best_f_)) {
-    for (int i = 0; i < dim_; ++i) x(i) = best_x_[static_cast<std::size_t>(i)];
+    // Clamp: unscaling y / d can round a hair outside a bound, and callers rely on eq. (22)-(24).
+    for (int i = 0; i < dim_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      x(i) = std::clamp(best_x_[k], lower_[k], upper_[k]);
+    }
     r.cost = best_f_;
   } else {
     for (int i = 0; i < dim_; ++i) x(i) = best_x_[static_cast<std::size_t>(i)];  // the clipped start

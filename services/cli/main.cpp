@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
   reg(gaitcast::cli::add_synth);
   reg(gaitcast::cli::add_train);
   reg(gaitcast::cli::add_model_info);
+#ifdef GAITCAST_WITH_DDS
+  reg(gaitcast::cli::add_query);
+  reg(gaitcast::cli::add_record);
+#endif
+  reg(gaitcast::cli::add_validate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,4 +13,7 @@ gaitcast_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS ${CMAKE
 gaitcast_add_test(test_causal_differentiator SOURCES test_causal_differentiator.cpp)
 gaitcast_add_test(test_estimator_synth SOURCES test_estimator_synth.cpp)
 gaitcast_add_test(test_predictor SOURCES test_predictor.cpp)
+gaitcast_add_test(test_validation_metrics SOURCES test_validation_metrics.cpp LIBS gaitcast_validation)
+gaitcast_add_test(test_loso SOURCES test_loso.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_training SOURCES test_training.cpp)
+gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.cpp LIBS gaitcast_validation)

@@ -221,3 +221,27 @@ TEST(Estimator, EventMeasurementRefusedWhenNotTracking) {
 
 }  // namespace
 }  // namespace gaitcast
+
+namespace gaitcast {
+namespace {
+
+/// The start-up buffer must fill at any sample rate (a 120 Hz trial once never started:
+/// 72 x dt rounded just above init_window_s and the oldest sample was dropped every time).
+TEST(Estimator, LocksOnAtCommonSampleRates) {
+  auto model = test_model(3);
+  const Eigen::VectorXd xs = Eigen::VectorXd::Constant(3, 0.3);
+  for (double rate : {100.0, 120.0, 150.0, 200.0, 500.0}) {
+    const auto w = make_model_walk(*model, xs, 2.0, rate, [](double) { return 0.9; }, 0.4, 0.5, 0.05, 3);
+    GaitEstimator est(model, EstimatorConfig{});
+    double lock = -1;
+    for (const auto& s : w.samples) {
+      est.step(s);
+      if (lock < 0 && est.estimate().locked()) lock = s.t_s;
+    }
+    EXPECT_GT(lock, 0.0) << rate << " Hz";
+    EXPECT_LT(lock, 0.7) << rate << " Hz";
+  }
+}
+
+}  // namespace
+}  // namespace gaitcast

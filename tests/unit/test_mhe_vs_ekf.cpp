@@ -59,6 +59,7 @@ TEST(MheVsEkf, WindowOfOneEqualsIteratedEkf) {
   cfg.ftol_rel = 1e-14;
   cfg.xtol_rel = 1e-12;
   cfg.adapt_q_factor = 1.0;  // the reference EKF has no adaptive noise
+  cfg.velocity_noise_std = 0.0;  // ... and eq. (30)'s R only
   const int n = state_size(4);
   Eigen::VectorXd x0(n);
   x0 << 0.9, 0.2 - 0.92 * 0.01 + 0.01, 0.5, xs * 0.8;  // a slightly wrong belief

@@ -1,0 +1,17 @@
+# gaitcast_validation: the paper's evaluation (§V, Tables I–III, Figs. 4–7) on recorded trials.
+# Core-only (Eigen, NLopt, nlohmann-json through gaitcast_core; threads for --jobs): no DDS.
+find_package(Threads REQUIRED)
+add_library(gaitcast_validation STATIC
+  statistics.cpp
+  metrics.cpp
+  trial_truth.cpp
+  scoring.cpp
+  trial_runner.cpp
+  validation.cpp
+  report_json.cpp
+  report_csv.cpp
+  report_markdown.cpp
+)
+target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)
+set_target_properties(gaitcast_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)

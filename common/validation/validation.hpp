@@ -1,0 +1,83 @@
+#pragma once
+/// @file validation.hpp
+/// @brief The paper's validation experiments (§V, Table I) as functions:
+/// - leave-one-subject-out (LOSO): for each subject, train on all other subjects and run the
+///   estimator online over every trial of the held-out subject (Table I, "without exoskeleton");
+/// - fixed model: one given model run over new data (Table I, "with exoskeleton").
+/// Each trial is also run with the mean-only baseline (m = 0, process noise x 0.1, Fig. 7).
+/// Trials run in parallel on `jobs` threads; results are merged in trial order, so the output
+/// does not depend on the number of jobs (except the measured step times).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "data/trial_io.hpp"
+#include "gait/training.hpp"
+#include "validation/trial_runner.hpp"
+
+namespace gaitcast::validation {
+
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1 };
+const char* to_string(Protocol p);                 ///< "loso", "fixed-model"
+Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
+
+struct ValidationConfig {
+  TrainingConfig training;          ///< LOSO: how each fold's model is learned (Table II)
+  TrialRunConfig run;               ///< estimator, predictor, input, measured-signal filter
+  double baseline_q_factor = 0.1;   ///< Fig. 7: q_v, q_s, q_x of the mean-only run are scaled by it
+  int jobs = 1;                     ///< worker threads; 1..64
+  std::string figure_trial;         ///< trial name for Figs. 4-5; empty = the longest trial
+  ProgressFn progress;              ///< called from any thread (serialized); may be empty
+};
+
+/// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
+/// `held_out` (make_loso_folds groups by Trial::subject_id, the file name up to the first '_').
+struct Fold {
+  std::string held_out;
+  std::vector<std::size_t> train, test;
+  /// Files the fold's model was trained on (its provenance), filled by run_loso.
+  std::vector<std::string> training_files;
+};
+
+struct TrialInfo {
+  std::string subject, name;
+  double duration_s = 0, rate_hz = 0;
+  int strides = 0;
+  int fold = -1;
+  double warmup_end_s = 0;
+  double input_delay_s = 0;
+  std::string failure;  ///< non-empty when the trial could not be evaluated (counted in excluded)
+};
+
+struct ValidationResult {
+  Protocol protocol = Protocol::Loso;
+  ValidationConfig config;  ///< as used (progress cleared)
+  std::string model_path;   ///< fixed-model: the model file
+  std::vector<TrialInfo> trials;
+  std::vector<Fold> folds;
+  int subjects = 0, strides = 0;
+  ModelRun latent, baseline;
+  /// Data-level exclusions (trials rejected by the loader, trials that failed).
+  std::map<std::string, std::int64_t> data_excluded;
+  std::vector<InstantRecord> instants;   ///< latent model, every trial
+  std::vector<SnapshotPoint> snapshots;  ///< latent model, the figure trial
+  int figure_trial = -1;
+  int latent_modes = 0;
+  double wall_s = 0;
+};
+
+/// One fold per subject (sorted by id); each test set holds that subject's trials, each training
+/// set everyone else's. Throws std::runtime_error with fewer than two subjects.
+std::vector<Fold> make_loso_folds(const Dataset& data);
+/// The trials at `indices`, with a report listing just those files.
+Dataset subset(const Dataset& data, const std::vector<std::size_t>& indices);
+
+/// Throw std::invalid_argument on a bad config (naming the field).
+ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg);
+ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const GaitModel> model,
+                                 const ValidationConfig& cfg);
+
+}  // namespace gaitcast::validation

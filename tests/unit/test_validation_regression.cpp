@@ -1,0 +1,79 @@
+// Real-data regression (issue 4): LOSO on four cmu-walk subjects stays within tolerances
+// recorded from a good run (docs/validation.md, "Regression test"). Skips without ../shared.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "validation/report.hpp"
+#include "validation/validation.hpp"
+
+namespace gaitcast::validation {
+namespace {
+
+const std::string kCmu = std::string(GAITCAST_SHARED_DIR) + "/data/cmu-walk";
+
+// Recorded from a good run (d0f1f62 + working tree of 2026-12-13, causal input, Table II defaults):
+// instants 6996, knee velocity std 8.82 / 19.61 / 28.19 %, knee angle std 8.29 / 20.48 / 25.88 %,
+// phase RMSE 1.89 %, IC median -5.3 ms (IQR 14.0), TO median 25.0 ms (IQR 79.4), coverage angle
+// 0.346, velocity 0.445. Limits: about 25 % above each spread, so estimator tuning that improves
+// things passes and a regression (e.g. trials that never lock) fails.
+struct Limits {
+  int min_instants = 6500;
+  double knee_velocity_std[3] = {11.0, 24.5, 35.0};
+  double knee_angle_std[3] = {10.5, 25.5, 32.5};
+  double phase_rmse_pct = 2.4;
+  double ic_abs_median_ms = 12.0, ic_iqr_ms = 25.0;
+  double to_abs_median_ms = 40.0, to_iqr_ms = 100.0;
+  double min_coverage_angle = 0.25, min_coverage_velocity = 0.33;
+};
+
+double at(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+TEST(ValidationRegression, LosoOnFourCmuSubjects) {
+  if (!std::filesystem::exists(kCmu)) GTEST_SKIP() << kCmu << " not found: skipping";
+  const Dataset all = load_dataset({kCmu});
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < all.trials.size(); ++i) {
+    const std::string& s = all.trials[i].subject_id;
+    if (s == "cmu07" || s == "cmu08" || s == "cmu38" || s == "cmu39") keep.push_back(i);
+  }
+  ASSERT_EQ(keep.size(), 31u) << "cmu-walk changed: the tolerances below were recorded on 31 trials";
+  ValidationConfig cfg;
+  cfg.jobs = 2;
+  const nlohmann::json m = metrics_json(run_loso(subset(all, keep), cfg));
+  const auto& kv = m["trajectory"]["knee"]["velocity"];
+  const auto& ka = m["trajectory"]["knee"]["angle"];
+  const auto& ev = m["events"];
+  std::printf("instants %d, knee vel std %.2f/%.2f/%.2f, knee angle std %.2f/%.2f/%.2f, phase %.2f, IC %.1f/%.1f, "
+              "TO %.1f/%.1f, cov angle %.3f vel %.3f ev %.3f, ratio knee vel A %.2f\n",
+              m["instants"].get<int>(), at(kv["0.1"]["std_pct"]), at(kv["0.5"]["std_pct"]), at(kv["1.0"]["std_pct"]),
+              at(ka["0.1"]["std_pct"]), at(ka["0.5"]["std_pct"]), at(ka["1.0"]["std_pct"]), at(m["phase_rmse_pct"]),
+              at(ev["IC"]["median_ms"]), at(ev["IC"]["iqr_ms"]), at(ev["TO"]["median_ms"]), at(ev["TO"]["iqr_ms"]),
+              at(m["interval_coverage_95"]["angle"]), at(m["interval_coverage_95"]["velocity"]),
+              at(m["interval_coverage_95"]["events"]),
+              at(m["ratios_latent_over_baseline"]["trajectory_std"]["knee"]["velocity"]["0.1"]));
+  // Every trial locks on (the start-up bug of docs/validation.md made 24 of 69 never lock).
+  EXPECT_FALSE(m["excluded"].contains("trials_never_locked"));
+  EXPECT_FALSE(m["excluded"].contains("instants_not_locked_initializing"));
+  const Limits lim;
+  EXPECT_EQ(m["subjects"], 4);
+  EXPECT_GE(m["instants"].get<int>(), lim.min_instants);
+  const char* h[3] = {"0.1", "0.5", "1.0"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(at(kv[h[i]]["std_pct"]), lim.knee_velocity_std[i]) << h[i];
+    EXPECT_LE(at(ka[h[i]]["std_pct"]), lim.knee_angle_std[i]) << h[i];
+    EXPECT_LE(std::abs(at(kv[h[i]]["mean_pct"])), 5.0) << "near-unbiased (recorded: up to 3.1 % at C): " << h[i];
+  }
+  EXPECT_LE(at(m["phase_rmse_pct"]), lim.phase_rmse_pct);
+  EXPECT_LE(std::abs(at(ev["IC"]["median_ms"])), lim.ic_abs_median_ms);
+  EXPECT_LE(at(ev["IC"]["iqr_ms"]), lim.ic_iqr_ms);
+  EXPECT_LE(std::abs(at(ev["TO"]["median_ms"])), lim.to_abs_median_ms);
+  EXPECT_LE(at(ev["TO"]["iqr_ms"]), lim.to_iqr_ms);
+  EXPECT_GE(at(m["interval_coverage_95"]["angle"]), lim.min_coverage_angle);
+  EXPECT_GE(at(m["interval_coverage_95"]["velocity"]), lim.min_coverage_velocity);
+}
+
+}  // namespace
+}  // namespace gaitcast::validation
