@@ -270,9 +270,10 @@ void GaitEstimator::solve_window() {
       solver->set_bounds(lower_.replicate(count + 1, 1), upper_.replicate(count + 1, 1));
       solver->set_max_evaluations(cfg_.max_evaluations_full);
       // Consecutive states are tied by Q^-1 (~1e7-1e8): diagonal scaling leaves that coupling,
-      // SLSQP's first steps are tiny, and xtol would stop it there (measured: cost 300 instead
-      // of 4). Stop on ftol and the cap only.
+      // SLSQP's first steps are tiny, and xtol (or a loose ftol) would stop it there (measured:
+      // cost 300 instead of 4). Stop on a tight ftol and the cap only.
       solver->set_xtol_rel(0.0);
+      solver->set_ftol_rel(cfg_.ftol_rel_full);
     }
     wd_.meas_weight = 1.0 / measurement_variance(Xhat_(count * n_ + kIdxV));
     full_.set_data(&wd_);

@@ -43,6 +43,7 @@ void validate(const EstimatorConfig& c) {
         c.max_evaluations_full, "1..100000");
   check(std::isfinite(c.ftol_rel) && c.ftol_rel >= 0, "ftol_rel", c.ftol_rel, ">= 0");
   check(std::isfinite(c.xtol_rel) && c.xtol_rel >= 0, "xtol_rel", c.xtol_rel, ">= 0");
+  check(std::isfinite(c.ftol_rel_full) && c.ftol_rel_full >= 0, "ftol_rel_full", c.ftol_rel_full, ">= 0");
   check(pos(c.init_window_s) && c.init_window_s <= 5, "init_window_s", c.init_window_s, "(0, 5] s");
   check(c.init_phase_grid >= 4 && c.init_phase_grid <= 360, "init_phase_grid", c.init_phase_grid, "4..360");
   check(c.init_speed_grid >= 1 && c.init_speed_grid <= 50, "init_speed_grid", c.init_speed_grid, "1..50");

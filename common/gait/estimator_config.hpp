@@ -63,11 +63,14 @@ struct EstimatorConfig {
   int max_evaluations = 10;
   /// The same cap for the full formulation, whose (N+1)(m+3) variables need more iterations.
   int max_evaluations_full = 200;
-  /// Stopping tolerances. The warm start is already close, so tighter values (1e-9 / 1e-7)
-  /// double the evaluations without changing the tracking accuracy (measured on synthetic
-  /// walks: phase RMSE 0.42 % either way).
-  double ftol_rel = 1e-6;
-  double xtol_rel = 1e-5;
+  /// Stopping tolerances. The warm start is within a sample of the optimum; tighter values
+  /// only add evaluations: 1e-6/1e-5 took 8.7 evaluations per step, 1e-4/1e-4 takes 3.3, with the
+  /// same leave-one-subject-out accuracy on cmu-walk (knee velocity error std 5.9/8.5/12.2 vs
+  /// 5.9/8.5/12.1 %, phase RMSE 1.30 % both) and on synthetic walks.
+  double ftol_rel = 1e-4;
+  double xtol_rel = 1e-4;
+  /// The full formulation's stopping tolerance (it does not use xtol; see estimator.cpp).
+  double ftol_rel_full = 1e-10;
 
   // Start-up (no prior knowledge of phase): grid search over phase and speed on a buffer of
   // init_window_s seconds, refine the best candidates, then replay the buffer through the MHE.

@@ -57,6 +57,7 @@ void SlsqpSolver::apply_bounds() {
 
 void SlsqpSolver::set_max_evaluations(int n) { opt_->set_maxeval(n); }
 void SlsqpSolver::set_xtol_rel(double tol) { opt_->set_xtol_rel(tol); }
+void SlsqpSolver::set_ftol_rel(double tol) { opt_->set_ftol_rel(tol); }
 
 double SlsqpSolver::objective(unsigned n, const double* y, double* grad, void* data) {
   auto* self = static_cast<SlsqpSolver*>(data);

@@ -35,6 +35,7 @@ class SlsqpSolver {
   void set_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
   void set_max_evaluations(int n);
   void set_xtol_rel(double tol);
+  void set_ftol_rel(double tol);
   /// Diagonal variable scaling y = d .* x used inside the solve (d > 0). SLSQP restarts its
   /// quasi-Newton Hessian from the identity on every call; scaling each variable by the square
   /// root of its curvature (the diagonal of the cost's Hessian, 2 x the Gauss–Newton
