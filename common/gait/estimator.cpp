@@ -164,7 +164,7 @@ SampleVerdict GaitEstimator::step(const VelocitySample& sample) {
   }
 
   if (est_.mode == EstimatorMode::Tracking) {
-    track(sample, false);
+    track(sample);
     if (pending_reinit_) {
       start_initialization(pending_diverged_);
       initialize_from_buffer();
@@ -194,8 +194,8 @@ void GaitEstimator::start_initialization(bool diverged) {
   arrival_.set_process_noise_scale(1.0);
 }
 
-void GaitEstimator::track(const VelocitySample& s, bool replay) {
-  if (!replay) update_conformance(s);
+void GaitEstimator::track(const VelocitySample& s) {
+  update_conformance(s);
   if (static_cast<int>(window_.size()) == cfg_.window) {
     absorb_leaving_sample();
     const double t_old = window_.front().t_s;

@@ -8,7 +8,7 @@
 /// allocations are measured in tests/bench). Not thread-safe: one thread per estimator.
 ///
 /// Life cycle: WaitingForData -> Initializing (start-up buffer: grid search over phase and
-/// speed, best candidates refined, buffer replayed through the MHE) -> Tracking. While
+/// speed, best candidates refined, arrival cost and first window from the buffer) -> Tracking. While
 /// tracking, a divergence (windowed NIS above threshold for several steps), repeated solver
 /// failures or a gap longer than gap_reset_s re-initialize it, flagged in the estimate.
 
@@ -78,7 +78,7 @@ class GaitEstimator {
   SampleVerdict check(const VelocitySample& s) const;
   void start_initialization(bool diverged);
   void initialize_from_buffer();
-  void track(const VelocitySample& s, bool replay);
+  void track(const VelocitySample& s);
   void solve_window();
   void update_conformance(const VelocitySample& s);
   void publish_current(double t);

@@ -49,8 +49,6 @@ void validate(const EstimatorConfig& c) {
   check(c.init_speed_grid >= 1 && c.init_speed_grid <= 50, "init_speed_grid", c.init_speed_grid, "1..50");
   check(c.init_candidates >= 1 && c.init_candidates <= c.init_phase_grid * c.init_speed_grid, "init_candidates",
         c.init_candidates, "1..phase_grid*speed_grid");
-  check(pos(c.init_sigma_v), "init_sigma_v", c.init_sigma_v, "> 0");
-  check(pos(c.init_sigma_s), "init_sigma_s", c.init_sigma_s, "> 0");
   check(pos(c.init_sigma_ds), "init_sigma_ds", c.init_sigma_ds, "> 0");
   check(std::isfinite(c.walking_rms_fraction) && c.walking_rms_fraction >= 0 && c.walking_rms_fraction < 1,
         "walking_rms_fraction", c.walking_rms_fraction, "[0, 1)");

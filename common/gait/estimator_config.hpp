@@ -73,14 +73,12 @@ struct EstimatorConfig {
   double ftol_rel_full = 1e-10;
 
   // Start-up (no prior knowledge of phase): grid search over phase and speed on a buffer of
-  // init_window_s seconds, refine the best candidates, then replay the buffer through the MHE.
+  // init_window_s seconds, refine the best candidates, then start the MHE on the buffer.
   double init_window_s = 0.6;
   int init_phase_grid = 24;
   int init_speed_grid = 5;
   int init_candidates = 3;
-  double init_sigma_v = 0.1;    ///< prior std of v after start-up, s^-1
-  double init_sigma_s = 0.05;   ///< prior std of phase after start-up, cycles
-  double init_sigma_ds = 0.02;  ///< prior std of s_l - s_r after start-up
+  double init_sigma_ds = 0.02;  ///< prior std of s_l - s_r around the model's mean at start-up
   /// Walking is assumed only when the measured velocity RMS over the start-up buffer reaches
   /// this fraction of the model's mean-gait velocity RMS (otherwise: not walking, keep waiting).
   double walking_rms_fraction = 0.25;

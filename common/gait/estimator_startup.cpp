@@ -1,7 +1,7 @@
 // Start-up of the estimator without prior knowledge of the phase (issue: robust start):
 // grid search over (s_l, v) with the mean gait, refinement of the best candidates by SLSQP on
-// the whole start-up buffer, then a replay of the buffer through the MHE so the arrival cost
-// holds every sample exactly once.
+// the whole start-up buffer, then the arrival cost from the samples before the first window
+// and a normal MHE solve on that window, so every sample counts exactly once.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -121,26 +121,42 @@ void GaitEstimator::initialize_from_buffer() {
     return;
   }
 
-  // Arrival prior one nominal sample before the buffer: the refined phase and speed with the
-  // start-up uncertainty, and the PPCA prior on x* (mean 0, covariance I).
-  const double t_a = init_buffer_.front().t_s - cfg_.sample_time_s;
+  // Arrival cost without a replay: the posterior of the state given the samples that precede
+  // the first window is the same condensed problem on those samples (the refinement's prior
+  // included), so solve it once more, warm-started, and take the Gauss–Newton covariance. The
+  // remaining N samples form the window. (Replaying the buffer through the MHE gives the same
+  // belief but cost 60 solves, ~9 ms, in one step.)
+  const int total = static_cast<int>(init_buffer_.size());
+  const int in_window = std::min(cfg_.window, total - 1);
+  const int head = total - in_window;
+  wd_.count = head;
+  wd_.meas_weight = 1.0 / measurement_variance(xhat_(kIdxV));
+  condensed_.gauss_newton(xhat_, H_);
+  solver_.set_scaling((2.0 * H_.diagonal()).cwiseSqrt());
+  solver_.set_max_evaluations(4 * cfg_.max_evaluations);
+  solver_.solve(condensed_, xhat_);
+  solver_.set_max_evaluations(cfg_.max_evaluations);
+  condensed_.gauss_newton(xhat_, H_);
+  H_ldlt_.compute(H_);
+  P_ref_ = H_ldlt_.solve(I_n_);
+  // Propagate from the buffer's start to the last sample before the window.
+  const double t_a = init_buffer_[static_cast<std::size_t>(head - 1)].t_s;
+  const double tau = t_a - wd_.t_ref;
   Eigen::VectorXd& mean = xpred_;  // workspace (n)
-  mean.setZero();
-  mean(kIdxV) = xhat_(kIdxV);
-  mean(kIdxSl) = xhat_(kIdxSl) - xhat_(kIdxV) * cfg_.sample_time_s;
-  mean(kIdxDs) = xhat_(kIdxDs);
-  scratch_.setIdentity();
-  scratch_(kIdxV, kIdxV) = cfg_.init_sigma_v * cfg_.init_sigma_v;
-  scratch_(kIdxSl, kIdxSl) = cfg_.init_sigma_s * cfg_.init_sigma_s;
-  scratch_(kIdxDs, kIdxDs) = cfg_.init_sigma_ds * cfg_.init_sigma_ds;
-  arrival_.reset(t_a, mean, scratch_);
+  mean = xhat_;
+  propagate_state(mean, tau);
+  propagate_covariance(cfg_, tau, P_ref_, scratch_);
+  arrival_.reset(t_a, mean, P_ref_);
 
-  // Replay: the warm start of the first window is the refined state at the buffer's start.
-  window_.clear();
+  // The first window: the buffer's last samples, warm-started at its oldest sample.
+  window_.assign(init_buffer_.begin() + head, init_buffer_.end());
+  xhat_ = mean;
+  propagate_state(xhat_, window_.front().t_s - t_a);
   have_solution_ = true;
   have_scaling_ = false;
-  est_.mode = EstimatorMode::Tracking;
-  for (const VelocitySample& smp : init_buffer_) track(smp, true);
+  if (cfg_.formulation == MheFormulation::Full) have_solution_ = false;  // Xhat_ from the arrival mean
+  solve_window();
+  publish_current(window_.back().t_s);
   nis_pos_ = nis_count_ = 0;
   nonconforming_steps_ = 0;
   est_.conforming = true;

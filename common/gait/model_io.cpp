@@ -1,5 +1,6 @@
 #include "gait/model_io.hpp"
 
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,6 +35,9 @@ class Reader {
   int integer(const json& obj, const std::string& path, const char* key, int lo, int hi) const {
     const json& v = at(obj, path, key);
     if (!v.is_number_integer()) fail(path + "/" + key, "expected an integer");
+    if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
+      fail(path + "/" + key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]: " + v.dump());
+    }
     const auto i = v.get<long long>();
     if (i < lo || i > hi) {
       fail(path + "/" + key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]: " + std::to_string(i));
@@ -209,20 +213,43 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
 
   ModelProvenance pv;
   const json& pj = r.at(j, "", "provenance");
+  // Counts through a range check: nlohmann's get<int>() converts 1e300 or 3.5 with a plain
+  // cast (undefined behaviour for 1e300, found by fuzzing: tests/fuzz/regressions/model_json).
+  const auto count = [&r](const json& v, const std::string& path) {
+    if (!v.is_number_integer()) r.fail(path, "expected an integer");
+    const auto i = v.get<long long>();
+    if (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(INT_MAX)
+                               : (i < INT_MIN || i > INT_MAX)) {
+      r.fail(path, "out of the range of int");
+    }
+    return static_cast<int>(i);
+  };
+  const auto count_map = [&](const json& v, const std::string& path) {
+    if (!v.is_object()) r.fail(path, "expected an object");
+    std::map<std::string, int> out;
+    for (auto it = v.begin(); it != v.end(); ++it) out[it.key()] = count(*it, path + "/" + it.key());
+    return out;
+  };
   try {
-    for (const auto& f : pj.at("files")) pv.files.push_back({f.at("path").get<std::string>(), f.at("sha256").get<std::string>(), f.at("strides").get<int>()});
-    pv.subjects = pj.at("subjects").get<int>();
-    pv.strides_used = pj.at("strides_used").get<int>();
-    pv.strides_missing_ff = pj.at("strides_missing").at("FF").get<int>();
-    pv.strides_missing_ho = pj.at("strides_missing").at("HO").get<int>();
-    pv.strides_missing_to = pj.at("strides_missing").at("TO").get<int>();
-    pv.strides_rejected = pj.at("strides_rejected").get<std::map<std::string, int>>();
-    pv.files_rejected = pj.at("files_rejected").get<std::map<std::string, int>>();
+    const json& files = pj.at("files");
+    if (!files.is_array()) r.fail("/provenance/files", "expected an array");
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const json& f = files[i];
+      pv.files.push_back({f.at("path").get<std::string>(), f.at("sha256").get<std::string>(),
+                          count(f.at("strides"), "/provenance/files/" + std::to_string(i) + "/strides")});
+    }
+    pv.subjects = count(pj.at("subjects"), "/provenance/subjects");
+    pv.strides_used = count(pj.at("strides_used"), "/provenance/strides_used");
+    pv.strides_missing_ff = count(pj.at("strides_missing").at("FF"), "/provenance/strides_missing/FF");
+    pv.strides_missing_ho = count(pj.at("strides_missing").at("HO"), "/provenance/strides_missing/HO");
+    pv.strides_missing_to = count(pj.at("strides_missing").at("TO"), "/provenance/strides_missing/TO");
+    pv.strides_rejected = count_map(pj.at("strides_rejected"), "/provenance/strides_rejected");
+    pv.files_rejected = count_map(pj.at("files_rejected"), "/provenance/files_rejected");
     pv.solver = pj.at("solver").get<std::string>();
     pv.created_utc = pj.at("created_utc").get<std::string>();
     pv.tool_version = pj.at("tool_version").get<std::string>();
     pv.filter_cutoff_hz = pj.at("filter").at("cutoff_hz").get<double>();
-    pv.filter_order = pj.at("filter").at("order").get<int>();
+    pv.filter_order = count(pj.at("filter").at("order"), "/provenance/filter/order");
   } catch (const json::exception& e) {
     r.fail("/provenance", std::string("malformed: ") + e.what());
   }
