@@ -40,6 +40,20 @@ KindQos kind_qos(StreamKind kind) {
   return {RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 8, 8};
 }
 
+// Fast DDS's default ResourceLimitsQosPolicy allows 10 instances: on a keyed topic the 11th
+// subject's samples are rejected (on_sample_rejected) and never delivered. Keyed kinds get room
+// for kMaxInstances subjects; memory still grows only with the subjects actually seen
+// (allocated_samples is the initial reservation).
+constexpr int kMaxInstances = 4096;
+
+template <class Qos>
+void keyed_limits(StreamKind kind, int depth, Qos& qos) {
+  if (kind == StreamKind::kRequest || kind == StreamKind::kReply) return;  // unkeyed: one instance
+  qos.resource_limits().max_instances = kMaxInstances;
+  qos.resource_limits().max_samples_per_instance = depth;
+  qos.resource_limits().max_samples = kMaxInstances * depth;
+}
+
 void throw_missing(const Participant& participant, const std::string& profile) {
   throw DdsError("endpoint profile '" + profile + "' not found in '" +
                  (participant.profiles_file().empty() ? std::string("(no profiles file)")
@@ -81,6 +95,7 @@ fdds::DataWriterQos code_writer_qos(StreamKind kind) {
   qos.data_sharing().off();
   // Default is 3 s: a lost reliable sample would be repaired only that late.
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+  keyed_limits(kind, k.writer_depth, qos);
   return qos;
 }
 
@@ -92,6 +107,7 @@ fdds::DataReaderQos code_reader_qos(StreamKind kind) {
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = k.reader_depth;
   qos.data_sharing().off();
+  keyed_limits(kind, k.reader_depth, qos);
   return qos;
 }
 

@@ -19,6 +19,10 @@ static_assert(extent_of<decltype(std::declval<msg::JointState&>().velocity_valid
 static_assert(extent_of<decltype(std::declval<msg::HorizonPrediction&>().jerk_std_rad_s3())>() == msg::JOINT_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::LegEvents&>().events())>() == msg::EVENT_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::GaitEvents&>().legs())>() == msg::LEG_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::GaitState&>().angle_rad())>() == msg::JOINT_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::HorizonReply&>().angle_valid())>() == msg::JOINT_COUNT);
+// The covariance bound is the upper triangle of the largest state, n = MAX_MODES + 3.
+static_assert(msg::MAX_COVARIANCE == (msg::MAX_MODES + 3) * (msg::MAX_MODES + 4) / 2);
 
 // String bounds are not exported as constants by fastddsgen; they repeat the IDL here and
 // test_message_bounds compares them with the generated TypeObjects. (fixed_string<N> already
@@ -45,6 +49,7 @@ const char* bounds_violation(const msg::GaitState& s) {
   if (!fits(s.model_id(), kModelIdLength)) return "GaitState.model_id";
   if (!fits(s.x_star(), msg::MAX_MODES)) return "GaitState.x_star";
   if (!fits(s.x_star_std(), msg::MAX_MODES)) return "GaitState.x_star_std";
+  if (!fits(s.covariance(), msg::MAX_COVARIANCE)) return "GaitState.covariance";
   return nullptr;
 }
 
@@ -86,6 +91,7 @@ const std::vector<CheckedBound>& checked_bounds() {
       {"GaitState", "model_id", kModelIdLength},
       {"GaitState", "x_star", msg::MAX_MODES},
       {"GaitState", "x_star_std", msg::MAX_MODES},
+      {"GaitState", "covariance", msg::MAX_COVARIANCE},
       {"GaitEvents", "subject_id", kIdLength},
       {"HorizonRequest", "client_id", kIdLength},
       {"HorizonRequest", "subject_id", kIdLength},

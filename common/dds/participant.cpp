@@ -54,6 +54,11 @@ fdds::DomainParticipantQos loopback_participant_qos(const std::string& name,
   // Only 127.0.0.1: default unicast locators, the SPDP multicast group membership and every
   // send socket are limited to lo (checked with tcpdump and /proc/net/igmp).
   udp->interfaceWhiteList = {"127.0.0.1"};
+  // 4 MiB socket buffers (the kernel caps them at net.core.[rw]mem_max): bursts of dozens of
+  // subjects' samples per tick overflow the 208 KiB default, and every loss on a reliable
+  // topic means a repair, which Fast DDS 2.9 sends from its flow-controller thread.
+  udp->sendBufferSize = 4u << 20;
+  udp->receiveBufferSize = 4u << 20;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports = {udp};
   if (transports == LoopbackTransports::kUdpAndShm) {

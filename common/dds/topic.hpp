@@ -6,6 +6,8 @@
 /// uses it; the DDS topic is deleted when the last copy goes (after its writers and readers).
 /// P is a fastddsgen PubSubType (e.g. gaitcast::msg::JointStatePubSubType).
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,7 +36,32 @@ void delete_filtered_topic(Participant& participant, fdds::ContentFilteredTopic*
 struct TopicState {
   ParticipantPtr participant;
   fdds::Topic* topic = nullptr;
+  /// Payloads of this type that could not be deserialized (see CountingType).
+  std::shared_ptr<std::atomic<std::uint64_t>> deserialize_failures =
+      std::make_shared<std::atomic<std::uint64_t>>(0);
   ~TopicState() { delete_topic(*participant, topic); }
+};
+
+/// The generated type plus a count of payloads it could not deserialize. Fast DDS 2.9 drops
+/// such a sample inside take() (it only logs an error), so a reader never sees it: a foreign
+/// writer using our type name with another layout would otherwise go unnoticed.
+template <class P>
+class CountingType : public P {
+ public:
+  explicit CountingType(std::shared_ptr<std::atomic<std::uint64_t>> failures) : failures_(std::move(failures)) {}
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = P::deserialize(payload, data);
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok) failures_->fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+
+ private:
+  std::shared_ptr<std::atomic<std::uint64_t>> failures_;
 };
 
 struct FilteredTopicState {
@@ -60,7 +87,8 @@ class Topic {
     // content filters look up by type name.
     [[maybe_unused]] const Sample probe;
     state_->participant = std::move(participant);
-    state_->topic = detail::create_topic(*state_->participant, fdds::TypeSupport(new P()), name);
+    state_->topic = detail::create_topic(
+        *state_->participant, fdds::TypeSupport(new detail::CountingType<P>(state_->deserialize_failures)), name);
   }
 
   /// A content-filtered view for readers, e.g. filtered("gaitcast/horizon/reply/c1",
@@ -72,6 +100,9 @@ class Topic {
 
   fdds::Topic& get() const { return *state_->topic; }
   std::string name() const { return state_->topic->get_name(); }
+  /// Received payloads of this type that did not deserialize (dropped by Fast DDS), counted
+  /// when this Topic registered the type on its participant (the first Topic of the type).
+  std::uint64_t deserialize_failures() const { return state_->deserialize_failures->load(); }
   const ParticipantPtr& participant() const { return state_->participant; }
   const std::shared_ptr<detail::TopicState>& state() const { return state_; }
 

@@ -8,3 +8,14 @@ add_executable(gaitcast
 target_link_libraries(gaitcast PRIVATE gaitcast_core gaitcast_validation CLI11::CLI11)
 # validate runs the figure script from the binary's folder (build/bin).
 configure_file(plot_validation.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/plot_validation.py COPYONLY)
+# `gaitcast query` is a DDS client: only with the services.
+if(GAITCAST_BUILD_DDS)
+  target_sources(gaitcast PRIVATE cmd_query.cpp cmd_record.cpp)
+  target_link_libraries(gaitcast PRIVATE gaitcast_service_common gaitcast_record gaitcast_dds
+                                         gaitcast_runtime)
+  target_compile_definitions(gaitcast PRIVATE GAITCAST_WITH_DDS=1)
+endif()
+# `gaitcast record`'s stream-to-trials logic: no DDS, so tests link it alone.
+add_library(gaitcast_record STATIC record_session.cpp)
+target_include_directories(gaitcast_record PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gaitcast_record PUBLIC gaitcast_core)

@@ -46,6 +46,10 @@ msg::GaitState full_gait_state() {
     s.x_star().push_back(0.01 * i - 0.1);
     s.x_star_std().push_back(0.5 + 0.001 * i);
   }
+  for (int i = 0; i < msg::MAX_COVARIANCE; ++i) s.covariance().push_back(1e-4 * i - 0.02);
+  s.mode(msg::ESTIMATOR_TRACKING);
+  s.nis_window_per_dof(1.1);
+  s.conforming(true);
   s.solver_status(msg::SOLVER_ROUNDOFF_LIMITED);
   s.solver_code(-4);
   s.cost(3.5e-2);
@@ -103,6 +107,7 @@ TEST(DdsRoundTrip, GaitStateWithFullSequencesArrivesIntact) {
   const auto got = publish_and_receive<msg::GaitStatePubSubType>(141, sent);
   ASSERT_TRUE(got.has_value()) << "no GaitState received within the timeout";
   EXPECT_EQ(got->x_star(), sent.x_star());
+  EXPECT_EQ(got->covariance(), sent.covariance());
   EXPECT_EQ(got->model_id(), sent.model_id());
   EXPECT_EQ(got->solver_status(), msg::SOLVER_ROUNDOFF_LIMITED);
   EXPECT_TRUE(*got == sent);

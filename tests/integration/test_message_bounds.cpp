@@ -50,6 +50,12 @@ TEST(MessageBounds, WriterRefusesEveryOversizedMemberAndAcceptsTheBound) {
   gs.x_star().pop_back();
   gs.x_star_std(std::vector<double>(msg::MAX_MODES + 1, 1.0));
   EXPECT_EQ(gs_writer.write(gs), WriteStatus::kOutOfBounds);
+  gs.x_star_std(std::vector<double>(msg::MAX_MODES, 1.0));
+  gs.covariance(std::vector<double>(msg::MAX_COVARIANCE, 0.0));
+  EXPECT_EQ(gs_writer.write(gs), WriteStatus::kOk);
+  gs.covariance().push_back(0.0);
+  EXPECT_EQ(gs_writer.write(gs), WriteStatus::kOutOfBounds);
+  EXPECT_STREQ(bounds_violation(gs), "GaitState.covariance");
 
   Topic<msg::HorizonRequestPubSubType> rq_topic(participant, "gaitcast/test/bounds_rq");
   Writer<msg::HorizonRequestPubSubType> rq_writer(rq_topic, StreamKind::kRequest);

@@ -1,0 +1,39 @@
+#include "encoder_bridge/synthetic_source.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace gaitcast::bridge {
+
+SyntheticSource::SyntheticSource(const SynthSubject& subject, const SynthConfig& config,
+                                 bool exact_velocity, bool loop)
+    : loop_(loop) {
+  SynthTrial st = synthesize_walk(subject, config);
+  angles_ = std::move(st.trial.angles_rad);
+  if (exact_velocity) {
+    velocity_ = std::move(st.truth.velocity);
+    for (Eigen::Index i = 0; i < velocity_.rows(); ++i) {
+      if (st.truth.dropped[static_cast<std::size_t>(i)]) velocity_.row(i).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  info_.subject_id = subject.subject_id;
+  info_.has_velocity = exact_velocity;
+  char text[96];
+  std::snprintf(text, sizeof text, " seed %llu, %.4g s walk%s, %s", static_cast<unsigned long long>(config.seed),
+                config.duration_s, loop ? " looping" : "", exact_velocity ? "exact velocity" : "differentiated");
+  info_.description = "synthetic " + subject.subject_id + text;
+}
+
+bool SyntheticSource::read(std::uint64_t tick, RawReading& out) {
+  const auto n = static_cast<std::uint64_t>(angles_.rows());
+  if (!loop_ && tick >= n) return false;
+  const auto i = static_cast<Eigen::Index>(tick % n);
+  for (int c = 0; c < 6; ++c) {
+    out.angle_rad[static_cast<std::size_t>(c)] = angles_(i, c);
+    out.velocity_rad_s[static_cast<std::size_t>(c)] = velocity_.rows() > 0 ? velocity_(i, c) : 0.0;
+  }
+  return true;
+}
+
+}  // namespace gaitcast::bridge

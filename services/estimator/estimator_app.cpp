@@ -1,0 +1,190 @@
+#include "estimator/estimator_app.hpp"
+
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "common/clock.hpp"
+#include "dds/topic_names.hpp"
+
+namespace gaitcast::estimator {
+
+namespace {
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+}  // namespace
+
+EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceContext& ctx)
+    : config_(config),
+      ctx_(ctx),
+      model_(svc::load_model_file(config.model, "estimator.model")),
+      limit_log_(seconds(config.common.warn_interval_s)),
+      error_log_(seconds(config.common.warn_interval_s)) {
+  predictor_ = std::make_unique<Predictor>(*model_.model);
+  shared_.model = model_.model;
+  shared_.model_id = model_.id;
+  shared_.mhe = config_.mhe;
+  shared_.predictor = predictor_.get();
+  shared_.period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
+  shared_.bridge_max_ns = static_cast<std::int64_t>(config_.bridge_max_s * 1e9);
+  shared_.gap_after_ns = static_cast<std::int64_t>(config_.gap_after_s * 1e9);
+  shared_.inbox_depth = static_cast<std::size_t>(config_.inbox_depth);
+  ctx_.log->info("model {} ({}): m = {}, K = {}", config_.model, model_.id, model_.model->modes(),
+                 model_.model->harmonics());
+
+  participant_ = dds::Participant::create(svc::participant_config(config_.common, "gaitcast-estimator"));
+  status_ = std::make_unique<svc::StatusPublisher>(participant_, "estimator", config_.common.instance);
+  state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateTopic);
+  state_writer_ = std::make_unique<dds::Writer<msg::GaitStatePubSubType>>(*state_topic_, dds::StreamKind::kEstimate);
+  shared_.publish = [w = state_writer_.get()](const msg::GaitState& s) { return w->write(s) == dds::WriteStatus::kOk; };
+
+  int workers = config_.workers;
+  if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  pool_ = std::make_unique<WorkerPool>(workers, static_cast<std::size_t>(config_.max_subjects) + 1, watchdog_, 1);
+
+  joint_topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
+  auto callback = [this](msg::JointState&& s, const dds::fdds::SampleInfo&) { on_sample(std::move(s)); };
+  const std::string filter = shard_filter(config_);
+  if (filter.empty()) {
+    joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(*joint_topic_, dds::StreamKind::kSensor, callback);
+  } else {
+    // The writer filters (Fast DDS writer-side content filtering), so other shards' subjects
+    // cost this process nothing.
+    auto filtered = joint_topic_->filtered(std::string(dds::kJointStateTopic) + "/shard/" + config_.common.instance,
+                                           filter, {});
+    joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(filtered, dds::StreamKind::kSensor, callback);
+  }
+  const int instances = joint_reader_->get().get_qos().resource_limits().max_instances;
+  if (instances > 0 && instances < config_.max_subjects) {
+    ctx_.log->warn("the joint_state reader QoS ({}) holds at most {} instances: subjects beyond that are "
+                   "rejected (resource_limit); raise max_instances in the profile or lower estimator.max_subjects",
+                   joint_reader_->qos_source(), instances);
+  }
+  ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject; shard: {}; domain {}", workers,
+                 config_.max_subjects, config_.rate_hz, filter.empty() ? "all subjects" : filter,
+                 config_.common.domain_id);
+}
+
+EstimatorApp::~EstimatorApp() {
+  watchdog_.stop_monitor();  // the shutdown has its own watchdog (service_main)
+  joint_reader_.reset();     // no more samples, then let the workers finish what is queued
+  pool_.reset();
+}
+
+std::shared_ptr<SubjectSlot> EstimatorApp::find_or_create(std::string_view id) {
+  {
+    std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
+    auto it = subjects_.find(id);
+    if (it != subjects_.end()) return it->second;
+  }
+  std::unique_lock<std::shared_mutex> lock(subjects_mutex_);
+  auto it = subjects_.find(id);
+  if (it != subjects_.end()) return it->second;
+  if (subjects_.size() >= static_cast<std::size_t>(config_.max_subjects)) return nullptr;
+  // Once per subject; the GaitEstimator itself is built by the worker.
+  auto slot = std::make_shared<SubjectSlot>(std::string(id), shared_);
+  subjects_.emplace(std::string(id), slot);
+  return slot;
+}
+
+// DDS listener thread: hand-off only.
+void EstimatorApp::on_sample(msg::JointState&& sample) {
+  const std::int64_t receipt = svc::mono_ns();
+  const std::string_view id(sample.subject_id().c_str(), sample.subject_id().size());
+  if (id.empty()) {
+    shared_.reasons.add(svc::Reason::kBadId);
+    return;
+  }
+  auto slot = find_or_create(id);
+  if (!slot) {
+    shared_.reasons.add(svc::Reason::kSubjectLimit);
+    limit_log_.warn(*ctx_.log, "subject '{}' refused: estimator.max_subjects = {} reached", id, config_.max_subjects);
+    return;
+  }
+  if (slot->post(sample, receipt)) pool_->schedule(std::move(slot));
+}
+
+void EstimatorApp::housekeeping(std::int64_t now_ns) {
+  const auto timeout_ns = static_cast<std::int64_t>(config_.subject_timeout_s * 1e9);
+  std::vector<std::string> expired;
+  {
+    std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
+    for (auto& [id, slot] : subjects_) {
+      const std::int64_t last = slot->last_receipt_ns();
+      if (last == 0) continue;
+      if (slot->bridging_possible() && now_ns - last >= shared_.gap_after_ns) {
+        if (slot->post_tick(now_ns)) pool_->schedule(slot);
+      } else if (now_ns - last > timeout_ns) {
+        expired.push_back(id);
+      }
+    }
+  }
+  if (expired.empty()) return;
+  std::unique_lock<std::shared_mutex> lock(subjects_mutex_);
+  for (const auto& id : expired) {
+    ctx_.log->info("subject {}: no samples for {} s, forgotten", id, config_.subject_timeout_s);
+    subjects_.erase(id);
+  }
+}
+
+void EstimatorApp::publish_status() {
+  const dds::ReaderCounters rc = joint_reader_->counters();
+  shared_.reasons.add(svc::Reason::kOutOfBounds, rc.out_of_bounds - reader_out_of_bounds_);
+  const std::uint64_t malformed = rc.callback_errors + joint_topic_->deserialize_failures();
+  shared_.reasons.add(svc::Reason::kMalformed, malformed - reader_malformed_);
+  shared_.reasons.add(svc::Reason::kResourceLimit, rc.rejected - reader_rejected_);
+  reader_out_of_bounds_ = rc.out_of_bounds;
+  reader_malformed_ = malformed;
+  reader_rejected_ = rc.rejected;
+  svc::StatusReport r;
+  std::uint32_t locked = 0;
+  {
+    std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
+    r.subjects = static_cast<std::uint32_t>(subjects_.size());
+    for (const auto& [id, slot] : subjects_) locked += slot->locked() ? 1u : 0u;
+  }
+  const std::uint64_t errors = shared_.internal_errors.load();
+  if (errors > internal_errors_seen_) {
+    error_log_.warn(*ctx_.log, "{} internal errors while processing samples", errors - internal_errors_seen_);
+    internal_errors_seen_ = errors;
+  }
+  r.received = rc.received;
+  r.dropped = shared_.dropped.load();
+  r.gaps = shared_.gaps.load();
+  r.missing = shared_.missing.load();
+  r.decimated = shared_.decimated.load();
+  r.overruns = shared_.overruns.load();
+  r.published = shared_.published.load();
+  r.latency = shared_.latency.take();
+  const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns;
+  r.health = degraded ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
+  r.detail = std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
+             std::to_string(shared_.reinitializations.load()) + " re-initializations";
+  if (r.latency.p99_ns > shared_.period_ns) r.detail += "; p99 step latency above the period";
+  status_->publish(r, shared_.reasons);
+}
+
+int EstimatorApp::run() {
+  const auto status_ns = static_cast<std::int64_t>(config_.common.status_period_s * 1e9);
+  std::int64_t next = svc::mono_ns();
+  std::int64_t next_status = next;
+  watchdog_.start_monitor(config_.common.stall_timeout_s, "estimator");
+  while (!ctx_.stop.stop_requested()) {
+    next += shared_.period_ns;
+    svc::sleep_until_mono_ns(next);
+    const std::int64_t now = svc::mono_ns();
+    if (now - next > 10 * shared_.period_ns) next = now;  // suspended: do not catch up
+    watchdog_.begin(0, now);
+    housekeeping(now);
+    if (now >= next_status) {
+      publish_status();
+      next_status = now + status_ns;
+    }
+    watchdog_.end(0);
+  }
+  publish_status();
+  return 0;
+}
+
+}  // namespace gaitcast::estimator

@@ -1,0 +1,44 @@
+#pragma once
+/// @file estimator_service_config.hpp
+/// @brief Settings of gaitcast-estimator (keys in docs/services.md): the service's own keys,
+/// the subject shard, and the MHE settings (mhe.*, defaults = Table II via EstimatorConfig).
+
+#include <string>
+#include <vector>
+
+#include "common/config_schema.hpp"
+#include "common/service_config.hpp"
+#include "gait/estimator_config.hpp"
+
+namespace gaitcast::estimator {
+
+struct EstimatorServiceConfig {
+  svc::CommonConfig common;
+  std::string model;             ///< gait model file (gaitcast train); required
+  /// Estimator steps per second and subject, Hz (Table II: dt = 0.01 s). Faster inputs are
+  /// decimated to it; mhe sample_time_s = 1 / rate_hz. 10..500.
+  double rate_hz = 100.0;
+  int max_subjects = 256;        ///< subjects served at once; 1..4096
+  int workers = 0;               ///< worker threads; 0 = one per core
+  int inbox_depth = 16;          ///< queued samples per subject before the oldest is dropped
+  /// Bridge a sensor gap by prediction for at most this long after the last locked
+  /// estimate, s (0 = never bridge). 0..10.
+  double bridge_max_s = 1.0;
+  /// A subject silent this long gets predicted states (bridging_gap) every period, s. Above
+  /// the input's jitter (on a loaded, non-real-time host 10-20 ms), below what a controller
+  /// tolerates. 0.001..1.
+  double gap_after_s = 0.025;
+  double subject_timeout_s = 60.0;  ///< forget a subject silent this long, s
+  std::vector<std::string> shard_subjects;  ///< serve only these ids (content filter); empty = all
+  std::string shard_pattern;     ///< or ids matching this SQL LIKE pattern ('%' any, '_' one char)
+  EstimatorConfig mhe;
+  std::string mhe_formulation = "condensed";
+};
+
+void add_keys(svc::ConfigSchema& schema, EstimatorServiceConfig& config);
+/// Cross-key checks (including the core's validate()); throws svc::ConfigError.
+void validate(EstimatorServiceConfig& config);
+/// The content-filter expression for the shard ("" = every subject).
+std::string shard_filter(const EstimatorServiceConfig& config);
+
+}  // namespace gaitcast::estimator

@@ -1,0 +1,125 @@
+#pragma once
+/// @file subject_slot.hpp
+/// @brief One subject inside gaitcast-estimator: its inbox, its GaitEstimator and the
+/// GaitState it publishes.
+///
+/// Threading (actor style): post()/post_tick() are called from DDS listener threads and the
+/// housekeeping thread; they only append to a bounded inbox and report whether the slot must be
+/// handed to the worker pool. drain() runs on one worker at a time (the pool guarantees it:
+/// a slot is queued at most once, until drain() finds the inbox empty), so the subject's
+/// samples are processed in arrival order by a single thread, and the estimator needs no lock.
+///
+/// Per sample: seq/time checks (duplicate, out_of_order, time_backwards, gaps), from_msg
+/// checks (non_finite, no_valid_channel), decimation to the estimator rate, one MHE step,
+/// one GaitState. Gap bridging: while no sample arrives (ticks) and while the estimator
+/// re-initializes after a gap, the last locked estimate is predicted forward (state, grown
+/// covariance and angles) and published with bridging_gap, for at most bridge_max_s.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <gaitcast.h>
+
+#include "common/conversions.hpp"
+#include "common/latency_stats.hpp"
+#include "common/reject_reason.hpp"
+#include "gait/estimator.hpp"
+#include "gait/predictor.hpp"
+
+namespace gaitcast::estimator {
+
+/// What every subject shares: read-only settings and thread-safe counters and writer.
+struct SharedContext {
+  std::shared_ptr<const GaitModel> model;
+  std::string model_id;
+  EstimatorConfig mhe;
+  const Predictor* predictor = nullptr;  ///< const methods only: safe from every worker
+  std::int64_t period_ns = 10'000'000;   ///< estimator period (1 / rate_hz)
+  std::int64_t bridge_max_ns = 0;
+  std::int64_t gap_after_ns = 25'000'000;  ///< silence before bridging ticks publish
+  std::size_t inbox_depth = 16;
+  /// Writes a GaitState (thread-safe); false when the write failed.
+  std::function<bool(const msg::GaitState&)> publish;
+  svc::ReasonCounters reasons;
+  svc::LatencyStats latency;
+  std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
+      publish_failures{0}, reinitializations{0}, internal_errors{0};
+};
+
+class SubjectSlot {
+ public:
+  SubjectSlot(std::string subject_id, SharedContext& shared);
+  ~SubjectSlot();
+
+  /// Any thread. Queues a sample (dropping the oldest when full). True: schedule the slot.
+  bool post(const msg::JointState& sample, std::int64_t receipt_mono_ns);
+  /// Any thread. Queues a bridging tick for `now_mono_ns`. True: schedule the slot.
+  bool post_tick(std::int64_t now_mono_ns);
+  /// Worker thread: processes the inbox until it is empty.
+  void drain();
+
+  const std::string& id() const { return id_; }
+  /// Local CLOCK_MONOTONIC of the last accepted sample (0 = none yet).
+  std::int64_t last_receipt_ns() const { return last_receipt_.load(std::memory_order_relaxed); }
+  /// True while a gap may be bridged (ticks are worth sending).
+  bool bridging_possible() const { return bridge_possible_.load(std::memory_order_relaxed); }
+  bool locked() const { return locked_.load(std::memory_order_relaxed); }
+
+ private:
+  struct Item {
+    bool tick = false;
+    std::int64_t receipt_ns = 0;
+    msg::JointState sample;
+  };
+  void on_sample(const msg::JointState& js, std::int64_t receipt_ns);
+  void on_tick(std::int64_t now_ns);
+  void reject(svc::Reason r) { shared_.reasons.add(r); }
+  /// Publishes out_ filled from `est`; latency/overrun accounting when receipt_ns > 0.
+  void publish(const GaitEstimate& est, const Vector6& angle, std::uint8_t angle_valid,
+               const svc::StateMeta& meta, std::int64_t receipt_ns);
+  /// last_locked_ predicted to source time stamp_ns into bridged_ / bridged_angle_.
+  void predict_bridge(std::int64_t stamp_ns);
+
+  const std::string id_;
+  SharedContext& shared_;
+
+  std::mutex inbox_mutex_;
+  std::vector<Item> inbox_;  // ring
+  std::size_t head_ = 0, count_ = 0;
+  bool scheduled_ = false;
+  Item current_;  // drain()'s copy of the item in process (built once: see drain)
+
+  // Worker-owned from here on.
+  std::unique_ptr<GaitEstimator> estimator_;
+  bool have_last_ = false;
+  std::uint64_t last_seq_ = 0;
+  std::int64_t last_stamp_ns_ = 0, last_wall_ns_ = 0, last_joint_publish_ns_ = 0;
+  std::int64_t origin_ns_ = 0;
+  bool have_origin_ = false;
+  std::int64_t next_due_ns_ = 0;
+  bool have_due_ = false;
+  std::uint64_t state_seq_ = 0;
+  std::int64_t last_published_stamp_ns_ = INT64_MIN;
+  svc::JointInput input_;
+  msg::GaitState out_;
+  // Bridging.
+  GaitEstimate last_locked_, bridged_;
+  Vector6 last_locked_angle_ = Vector6::Zero(), bridged_angle_ = Vector6::Zero();
+  std::uint8_t last_locked_angle_valid_ = 0;
+  std::int64_t last_locked_stamp_ns_ = 0;
+  bool have_locked_ = false;
+  bool bridging_ = false;  // currently publishing predicted states
+  Eigen::MatrixXd scratch_;
+  HorizonPrediction horizon_;
+
+  std::atomic<std::int64_t> last_receipt_{0};
+  std::atomic<bool> bridge_possible_{false};
+  std::atomic<bool> locked_{false};
+};
+
+}  // namespace gaitcast::estimator

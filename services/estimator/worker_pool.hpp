@@ -1,0 +1,47 @@
+#pragma once
+/// @file worker_pool.hpp
+/// @brief Threads that run SubjectSlot::drain() for slots that have work.
+///
+/// A slot is scheduled only by the post() that found it idle, and stays out of the queue
+/// until its drain() has emptied the inbox, so one subject is never processed by two workers
+/// at once and its samples keep their order; different subjects run in parallel. The ready
+/// queue is a ring sized to the maximum number of subjects: scheduling allocates nothing.
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "common/stall_watchdog.hpp"
+#include "estimator/subject_slot.hpp"
+
+namespace gaitcast::estimator {
+
+class WorkerPool {
+ public:
+  /// `threads` >= 1; `capacity` = the most slots that can be waiting at once. Worker i reports
+  /// to watchdog slot first_slot + i.
+  WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot);
+  /// Lets queued work finish, then joins the threads.
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Any thread. Called only when SubjectSlot::post() returned true.
+  void schedule(std::shared_ptr<SubjectSlot> slot);
+  int threads() const { return static_cast<int>(threads_.size()); }
+
+ private:
+  void run(int slot);
+
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::vector<std::shared_ptr<SubjectSlot>> ring_;
+  std::size_t head_ = 0, count_ = 0;
+  bool stopping_ = false;
+  svc::StallWatchdog& watchdog_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace gaitcast::estimator

@@ -1,0 +1,91 @@
+#pragma once
+/// @file prediction_app.hpp
+/// @brief gaitcast-prediction: GaitState in, GaitEvents out for every state, and horizon
+/// requests answered from each subject's latest state.
+///
+/// Threads: DDS listeners (hand-off into bounded queues only), one state thread (checks,
+/// event prediction, GaitEvents, store update: per-subject order is arrival order), the
+/// request workers (RequestHandler), and the main thread (ServiceStatus, forgetting subjects).
+
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gaitcastPubSubTypes.h>
+
+#include "common/latency_stats.hpp"
+#include "common/model_file.hpp"
+#include "common/reject_reason.hpp"
+#include "common/service_main.hpp"
+#include "common/stall_watchdog.hpp"
+#include "common/status_publisher.hpp"
+#include "dds/request_reply.hpp"
+#include "prediction/prediction_config.hpp"
+#include "prediction/request_handler.hpp"
+#include "prediction/subject_store.hpp"
+#include "runtime/bounded_queue.hpp"
+#include "runtime/rate_limited_log.hpp"
+
+namespace gaitcast::prediction {
+
+class PredictionApp {
+ public:
+  PredictionApp(const PredictionConfig& config, svc::ServiceContext& ctx);
+  ~PredictionApp();
+  int run();
+
+ private:
+  struct StateItem {
+    msg::GaitState state;
+    std::int64_t receipt_ns = 0;
+    eprosima::fastrtps::rtps::GUID_t writer;
+  };
+  using Replier = dds::Replier<msg::HorizonRequestPubSubType, msg::HorizonReplyPubSubType>;
+  /// Per-subject bookkeeping of the state thread.
+  struct Track {
+    eprosima::fastrtps::rtps::GUID_t writer;
+    std::uint64_t last_seq = 0;
+    std::uint64_t events_seq = 0;
+  };
+
+  void state_loop();
+  void handle_state(StateItem& item);
+  void request_loop(int watchdog_slot);
+  void publish_status();
+
+  const PredictionConfig& config_;
+  svc::ServiceContext& ctx_;
+  svc::LoadedModel model_;
+  Predictor predictor_;
+  SubjectStore store_;
+  svc::ReasonCounters reasons_;
+  svc::LatencyStats latency_;
+  svc::StallWatchdog watchdog_;  // slot 0: main loop, 1: state thread, 2..: request workers
+  runtime::RateLimitedLog mismatch_log_, reject_log_;
+  runtime::BoundedQueue<StateItem> states_;
+  runtime::BoundedQueue<Replier::Incoming> requests_;
+
+  // State thread only.
+  std::map<std::string, Track, std::less<>> tracks_;
+  StateSnapshot scratch_;
+  EventPrediction events_;
+  msg::GaitEvents events_msg_;
+
+  std::atomic<std::uint64_t> events_published_{0}, replies_published_{0}, bad_requests_{0}, publish_failures_{0};
+  std::uint64_t reader_oob_ = 0, reader_malformed_ = 0, reader_rejected_ = 0;
+
+  dds::ParticipantPtr participant_;
+  std::unique_ptr<svc::StatusPublisher> status_;
+  std::unique_ptr<dds::Topic<msg::GaitEventsPubSubType>> events_topic_;
+  std::unique_ptr<dds::Writer<msg::GaitEventsPubSubType>> events_writer_;
+  std::unique_ptr<dds::Topic<msg::HorizonRequestPubSubType>> request_topic_;
+  std::unique_ptr<dds::Topic<msg::HorizonReplyPubSubType>> reply_topic_;
+  std::unique_ptr<Replier> replier_;
+  std::unique_ptr<dds::Topic<msg::GaitStatePubSubType>> state_topic_;
+  std::unique_ptr<dds::Reader<msg::GaitStatePubSubType>> state_reader_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace gaitcast::prediction

@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Latency and capacity of the three gaitcast services on this host (docs/services.md).
+
+Starts gaitcast-prediction, gaitcast-estimator and gaitcast-encoder-bridge (synthetic subjects)
+plus gaitcast-service-probe on a private DDS domain, all with the loopback-only QoS built in
+code (the environment variables that could select a networked profile are removed), and
+prints one markdown table per experiment:
+
+  latency   1 subject, bridge at 100 Hz and 500 Hz: end-to-end latency from a JointState's
+            publication to the arrival of the GaitEvents computed from it (p50, p99, max)
+  capacity  N subjects at 100 Hz: missed steps (an estimate published later than 10 ms after
+            its JointState, or never), latency, CPU of each service
+
+  tests/bench/service_bench.py --build build --latency --capacity 10,30,50,70 --transports udp,udp+shm
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+UNSAFE_ENV = ("GAITCAST_DDS_PROFILE", "GAITCAST_DDS_DOMAIN", "GAITCAST_DDS_TRANSPORTS",
+              "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER")
+
+
+def env():
+    e = dict(os.environ)
+    for k in UNSAFE_ENV:
+        e.pop(k, None)
+    return e
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime + stime
+
+
+def make_model(bin_dir, work):
+    data = os.path.join(work, "synth")
+    model = os.path.join(work, "model.json")
+    subprocess.run([f"{bin_dir}/gaitcast", "synth", "--subjects", "8", "--duration", "60", "--seed", "3",
+                    "--out", data], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
+    subprocess.run([f"{bin_dir}/gaitcast", "train", "--data", data, "--out", model], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
+    return model
+
+
+def run_case(args, model, work, domain, subjects, rate, transports, workers):
+    b = args.build + "/bin"
+    common = ["--domain", str(domain), "--set", f"dds.transports={transports}", "--log-level", "warn"]
+    logs = {}
+    procs = {}
+
+    def start(name, cmd):
+        logs[name] = open(os.path.join(work, f"{name}-{domain}.log"), "w")
+        if args.nice:  # the other users' processes keep running; this only weighs the scheduler
+            cmd = ["nice", "-n", str(args.nice)] + cmd
+        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
+
+    start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
+    start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common)
+    time.sleep(1.0)
+    total = args.warmup + args.duration + 1.0
+    start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(subjects), "--rate", str(rate),
+                     "--duration", str(total), "--set", "bridge.wait_for_readers=1",
+                     "--set", f"bridge.stagger_slots={args.stagger}"] + common)
+    probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
+                              str(args.warmup + 0.5), "--duration", str(args.duration), "--decimation",
+                              str(int(round(rate / 100))), "--transports", transports],
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env())
+    time.sleep(args.warmup + 0.5)
+    cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
+    t0 = time.monotonic()
+    out, _ = probe.communicate(timeout=args.duration + 30)
+    elapsed = time.monotonic() - t0
+    cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / elapsed for n, p in procs.items() if p.poll() is None}
+    exits = {}
+    procs["bridge"].wait(timeout=total + 30)
+    for n in ("estimator", "prediction", "bridge"):
+        procs[n].terminate()
+        try:
+            exits[n] = procs[n].wait(timeout=20)
+        except subprocess.TimeoutExpired:  # must not happen: the services cut a hung shutdown at 10 s
+            procs[n].kill()
+            exits[n] = "killed"
+    for f in logs.values():
+        f.close()
+    result = json.loads(out)
+    result["cpu"] = cpu
+    result["exits"] = exits
+    bad = {n: c for n, c in exits.items() if c != 0}
+    if bad:
+        print(f"<!-- domain {domain}: unclean exits {bad}, logs in {work} -->", flush=True)
+    return result
+
+
+def fmt_us(x):
+    return f"{x / 1000:.2f}"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", default="build")
+    p.add_argument("--model", help="model file (default: train one on synthetic subjects)")
+    p.add_argument("--domain", type=int, default=220, help="first DDS domain id (one per case)")
+    p.add_argument("--duration", type=float, default=15.0, help="measured seconds per case")
+    p.add_argument("--warmup", type=float, default=4.0, help="ignored seconds per case (start-up searches)")
+    p.add_argument("--latency", action="store_true", help="1 subject at 100 Hz and 500 Hz")
+    p.add_argument("--capacity", default="", help="comma-separated subject counts at 100 Hz")
+    p.add_argument("--transports", default="udp", help="comma-separated: udp, udp+shm")
+    p.add_argument("--workers", type=int, default=0, help="estimator.workers (0 = cores)")
+    p.add_argument("--nice", type=int, default=0,
+                   help="run every process at this nice value (e.g. -10 on a host shared with other load)")
+    p.add_argument("--stagger", type=int, default=1, help="bridge.stagger_slots (1 = all subjects at once)")
+    args = p.parse_args()
+
+    work = tempfile.mkdtemp(prefix="gaitcast-bench-")
+    model = args.model or make_model(args.build + "/bin", work)
+    domain = args.domain
+    print(f"# gaitcast service benchmark ({os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, nice {args.nice}, "
+          f"bridge.stagger_slots {args.stagger}), logs in {work}\n")
+    print("command: " + " ".join(sys.argv) + "\n")
+    for transports in args.transports.split(","):
+        if args.latency:
+            print(f"## End-to-end latency, JointState publication -> GaitEvents arrival ({transports})\n")
+            print("| bridge rate | events | p50 ms | p99 ms | max ms | state p50 ms | state p99 ms | missed steps |")
+            print("|---|---|---|---|---|---|---|---|")
+            for rate in (100, 500):
+                r = run_case(args, model, work, domain, 1, rate, transports, args.workers)
+                domain += 1
+                print(f"| {rate} Hz | {r['events']} | {fmt_us(r['e2e_p50_us'])} | {fmt_us(r['e2e_p99_us'])} | "
+                      f"{fmt_us(r['e2e_max_us'])} | {fmt_us(r['state_p50_us'])} | {fmt_us(r['state_p99_us'])} | "
+                      f"{r['missed_steps']} |", flush=True)
+            print()
+        if args.capacity:
+            print(f"## Capacity at 100 Hz per subject ({transports}, estimator.workers={args.workers})\n")
+            print("| subjects | steps | missed (late + never) | e2e p50 ms | e2e p99 ms | estimator step p99 us | "
+                  "CPU estimator | CPU prediction | CPU bridge |")
+            print("|---|---|---|---|---|---|---|---|---|")
+            for n in [int(x) for x in args.capacity.split(",")]:
+                r = run_case(args, model, work, domain, n, 100, transports, args.workers)
+                domain += 1
+                est = r["status"].get("estimator/main", {})
+                cpu = r["cpu"]
+                print(f"| {n} | {r['states'] - r['bridged']} | {r['missed_steps']} ({r['late_steps']} + "
+                      f"{r['missing_steps']}) | {fmt_us(r['e2e_p50_us'])} | {fmt_us(r['e2e_p99_us'])} | "
+                      f"{est.get('latency_p99_us', 0):.0f} | {cpu.get('estimator', 0):.0%} | "
+                      f"{cpu.get('prediction', 0):.0%} | {cpu.get('bridge', 0):.0%} |", flush=True)
+            print()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,162 @@
+// gaitcast-service-probe: listens to the services' topics on loopback for a while and reports,
+// as one JSON object on stdout:
+//  - end-to-end latency of gait_events (receipt here minus the originating JointState's
+//    publish_mono_ns; same host, so one CLOCK_MONOTONIC), p50/p99/max, bridged ones excluded;
+//  - missed steps per the capacity criterion: a gait_state published later than one estimator
+//    period after its JointState, or a JointState with no gait_state at all (joint_seq jumps
+//    by more than the decimation factor);
+//  - per-subject counts and the last ServiceStatus of every service instance.
+// Used by tests/bench/service_bench.py and by hand:
+//   gaitcast-service-probe --domain 7 --duration 10 --warmup 3 --decimation 1 --period-ms 10
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <gaitcastPubSubTypes.h>
+#include <nlohmann/json.hpp>
+
+#include "common/clock.hpp"
+#include "dds/reader.hpp"
+#include "dds/topic_names.hpp"
+#include "runtime/fastdds_log.hpp"
+
+namespace gaitcast {
+namespace {
+
+struct SubjectStats {
+  std::uint64_t states = 0, bridged = 0, unlocked = 0, events = 0, late = 0, missing = 0;
+  std::uint64_t last_joint_seq = 0;
+};
+
+std::int64_t percentile(std::vector<std::int64_t> v, double q) {
+  if (v.empty()) return 0;
+  auto it = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), it, v.end());
+  return *it;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Measures end-to-end latency and missed steps of the running gaitcast services"};
+  int domain = 0;
+  double duration = 10, warmup = 2, period_ms = 10;
+  int decimation = 1;
+  std::string transports = "udp";
+  app.add_option("--domain", domain)->required();
+  app.add_option("--duration", duration, "Measuring time, s (after the warm-up)");
+  app.add_option("--warmup", warmup, "Ignore this long first, s (start-up searches)");
+  app.add_option("--period-ms", period_ms, "Estimator period: a state later than this after its JointState is a missed step");
+  app.add_option("--decimation", decimation, "JointStates per estimator step (bridge rate / estimator rate)");
+  app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
+  CLI11_PARSE(app, argc, argv);
+  runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
+
+  std::mutex mutex;
+  std::map<std::string, SubjectStats> subjects;
+  std::vector<std::int64_t> e2e, state_latency;
+  std::map<std::string, nlohmann::json> statuses;
+  std::atomic<bool> measuring{false};
+  const auto period_ns = static_cast<std::int64_t>(period_ms * 1e6);
+  {
+    dds::ParticipantConfig pc;
+    pc.domain_id = static_cast<std::uint32_t>(domain);
+    pc.name = "gaitcast-service-probe";
+    pc.loopback_transports = transports == "udp" ? dds::LoopbackTransports::kUdp : dds::LoopbackTransports::kUdpAndShm;
+    auto participant = dds::Participant::create(pc);
+    dds::Topic<msg::GaitStatePubSubType> st(participant, dds::kGaitStateTopic);
+    dds::Topic<msg::GaitEventsPubSubType> ev(participant, dds::kGaitEventsTopic);
+    dds::Topic<msg::ServiceStatusPubSubType> ss(participant, dds::kServiceStatusTopic);
+    dds::Reader<msg::GaitStatePubSubType> state_reader(st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
+      if (!measuring) return;
+      std::lock_guard<std::mutex> lock(mutex);
+      SubjectStats& sub = subjects[s.subject_id().to_string()];
+      ++sub.states;
+      if (s.bridging_gap()) {
+        ++sub.bridged;
+        return;
+      }
+      if (!s.locked()) ++sub.unlocked;
+      const std::int64_t lat = s.publish_mono_ns() - s.joint_publish_mono_ns();
+      state_latency.push_back(lat);
+      if (lat > period_ns) ++sub.late;
+      if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + static_cast<std::uint64_t>(decimation)) {
+        sub.missing += (s.joint_seq() - sub.last_joint_seq) / static_cast<std::uint64_t>(decimation) - 1;
+      }
+      sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
+    });
+    dds::Reader<msg::GaitEventsPubSubType> events_reader(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
+      const std::int64_t now = svc::mono_ns();
+      if (!measuring || e.bridging_gap()) return;
+      std::lock_guard<std::mutex> lock(mutex);
+      ++subjects[e.subject_id().to_string()].events;
+      e2e.push_back(now - e.joint_publish_mono_ns());
+    });
+    dds::Reader<msg::ServiceStatusPubSubType> status_reader(ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
+      nlohmann::json j;
+      j["health"] = static_cast<int>(s.health());
+      j["detail"] = s.detail().to_string();
+      j["subjects"] = s.subjects();
+      j["received"] = s.received();
+      j["rejected"] = s.rejected();
+      for (const auto& r : s.rejected_by_reason()) j["rejected_by_reason"][r.reason().to_string()] = r.count();
+      j["dropped"] = s.dropped();
+      j["gaps"] = s.gaps();
+      j["missing"] = s.missing();
+      j["decimated"] = s.decimated();
+      j["overruns"] = s.overruns();
+      j["published"] = s.published();
+      j["latency_p50_us"] = static_cast<double>(s.latency_p50_ns()) * 1e-3;
+      j["latency_p99_us"] = static_cast<double>(s.latency_p99_ns()) * 1e-3;
+      j["latency_max_us"] = static_cast<double>(s.latency_max_ns()) * 1e-3;
+      std::lock_guard<std::mutex> lock(mutex);
+      statuses[s.service().to_string() + "/" + s.instance().to_string()] = j;
+    });
+    std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
+    measuring = true;
+    std::this_thread::sleep_for(std::chrono::duration<double>(duration));
+    measuring = false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  runtime::shutdown_fastdds_log();
+
+  std::lock_guard<std::mutex> lock(mutex);
+  nlohmann::json out;
+  std::uint64_t late = 0, missing = 0, states = 0, events = 0, bridged = 0, unlocked = 0;
+  for (const auto& [id, s] : subjects) {
+    late += s.late;
+    missing += s.missing;
+    states += s.states;
+    events += s.events;
+    bridged += s.bridged;
+    unlocked += s.unlocked;
+    out["per_subject"][id] = {{"states", s.states}, {"events", s.events}, {"late", s.late}, {"missing", s.missing},
+                              {"bridged", s.bridged}, {"unlocked", s.unlocked}};
+  }
+  out["subjects"] = subjects.size();
+  out["states"] = states;
+  out["events"] = events;
+  out["bridged"] = bridged;
+  out["unlocked"] = unlocked;
+  out["missed_steps"] = late + missing;
+  out["late_steps"] = late;
+  out["missing_steps"] = missing;
+  out["e2e_p50_us"] = static_cast<double>(percentile(e2e, 0.5)) * 1e-3;
+  out["e2e_p99_us"] = static_cast<double>(percentile(e2e, 0.99)) * 1e-3;
+  out["e2e_max_us"] = e2e.empty() ? 0.0 : static_cast<double>(*std::max_element(e2e.begin(), e2e.end())) * 1e-3;
+  out["state_p50_us"] = static_cast<double>(percentile(state_latency, 0.5)) * 1e-3;
+  out["state_p99_us"] = static_cast<double>(percentile(state_latency, 0.99)) * 1e-3;
+  out["status"] = statuses;
+  std::printf("%s\n", out.dump(1).c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace gaitcast
+
+int main(int argc, char** argv) { return gaitcast::run(argc, argv); }

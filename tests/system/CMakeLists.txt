@@ -1,0 +1,40 @@
+# System tests: the three real services (build/bin) on loopback, driven and checked by a
+# test participant and the core library in-process. Domain ids 180-209, one per TEST.
+# A small model is trained once per build (fixture system_model) from synthetic subjects.
+set(system_model_dir ${CMAKE_CURRENT_BINARY_DIR}/model)
+add_test(NAME system_model
+  COMMAND sh -c "rm -rf '${system_model_dir}' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --out '${system_model_dir}' >/dev/null && '$<TARGET_FILE:gaitcast>' train --data '${system_model_dir}' --out '${system_model_dir}/model.json'")
+set_tests_properties(system_model PROPERTIES FIXTURES_SETUP system_model TIMEOUT 60 LABELS system)
+
+add_library(gaitcast_system_support STATIC process.cpp system_support.cpp joint_injector.cpp)
+target_link_libraries(gaitcast_system_support PUBLIC gaitcast_bridge GTest::gtest)
+target_compile_definitions(gaitcast_system_support PUBLIC
+  GAITCAST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json")
+
+set(system_test_env "")
+if(GAITCAST_SANITIZE STREQUAL "address")
+  set(system_test_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
+
+function(gaitcast_add_system_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE gaitcast_system_support GTest::gtest_main)
+  # The services must be built before these tests run.
+  add_dependencies(${name} gaitcast gaitcast-encoder-bridge gaitcast-estimator gaitcast-prediction)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 90 LABELS system FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}")
+endfunction()
+
+gaitcast_add_system_test(test_end_to_end)
+gaitcast_add_system_test(test_bad_samples)
+gaitcast_add_system_test(test_prediction_inputs)
+gaitcast_add_system_test(test_restart)
+gaitcast_add_system_test(test_shards)
+gaitcast_add_system_test(test_clients)
+add_dependencies(test_clients gaitcast-controller-example)
+gaitcast_add_system_test(test_config)
+# In-process, no DDS: the bridge's sources and pipeline.
+add_executable(test_bridge_pipeline test_bridge_pipeline.cpp)
+target_link_libraries(test_bridge_pipeline PRIVATE gaitcast_bridge GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_bridge_pipeline DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)

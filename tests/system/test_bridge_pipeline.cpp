@@ -1,0 +1,123 @@
+// The encoder-bridge's sources and pipeline, in-process (no DDS): replay resampling, the
+// velocity filter delay handling (stamp = tick - group delay, angle interpolated to it),
+// warm-up, and recovery after a missing reading.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "data/synth.hpp"
+#include "encoder_bridge/joint_pipeline.hpp"
+#include "encoder_bridge/replay_source.hpp"
+#include "encoder_bridge/synthetic_source.hpp"
+
+namespace gaitcast::bridge {
+namespace {
+
+SynthConfig clean(double rate_hz, double duration_s = 20.0) {
+  SynthConfig c;
+  c.rate_hz = rate_hz;
+  c.duration_s = duration_s;
+  c.noise_deg = 0.0;
+  return c;
+}
+
+TEST(BridgePipeline, ReplayAtTheTrialRateReturnsTheTrialSamplesAndResamplesSmoothly) {
+  const SynthTrial st = synthesize_walk(random_subject("r1", 2), clean(100.0, 5.0));
+  ReplaySource same(st.trial, "r1", 100.0, 1.0, false);
+  RawReading r;
+  for (std::uint64_t i = 0; i < 400; i += 37) {
+    ASSERT_TRUE(same.read(i, r));
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(r.angle_rad[static_cast<std::size_t>(c)], st.trial.angles_rad(static_cast<Eigen::Index>(i), c), 1e-12);
+  }
+  // Upsampled to 500 Hz: between samples the Catmull-Rom curve stays close to the true curve.
+  const SynthTrial fine = synthesize_walk(random_subject("r1", 2), clean(500.0, 5.0));
+  ReplaySource up(st.trial, "r1", 500.0, 1.0, false);
+  double worst = 0.0;
+  for (std::uint64_t i = 10; i < 2000; ++i) {
+    ASSERT_TRUE(up.read(i, r));
+    for (int c = 0; c < 6; ++c)
+      worst = std::max(worst, std::abs(r.angle_rad[static_cast<std::size_t>(c)] - fine.truth.angles_rad(static_cast<Eigen::Index>(i), c)));
+  }
+  EXPECT_LT(worst, 0.2 * M_PI / 180.0) << "resampling error above 0.2 deg";
+  EXPECT_FALSE(up.read(5000, r)) << "a non-looping replay ends";
+  ReplaySource looping(st.trial, "r1", 100.0, 1.0, true);
+  EXPECT_TRUE(looping.read(5000, r));
+}
+
+TEST(BridgePipeline, FilteredVelocitiesAreStampedAtTheInstantTheyDescribe) {
+  const double rate = 500.0;
+  const SynthSubject subject = random_subject("d1", 4);
+  const SynthTrial truth = synthesize_walk(subject, clean(rate));
+  JointPipeline pipeline(std::make_unique<SyntheticSource>(subject, clean(rate), false, false), rate, 15.0);
+  EXPECT_NEAR(pipeline.delay_s(), 0.016, 0.002);
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  msg::JointState js;
+  double err_at_stamp = 0.0, err_at_tick = 0.0, angle_err = 0.0;
+  int n = 0, warming = 0;
+  for (std::uint64_t tick = 0; tick < 5000; ++tick) {
+    const auto produced = pipeline.produce(tick, static_cast<std::int64_t>(tick) * period_ns, 0, js);
+    if (produced == JointPipeline::Produced::kWarmingUp) {
+      ++warming;
+      continue;
+    }
+    ASSERT_EQ(produced, JointPipeline::Produced::kSample);
+    ASSERT_EQ(js.seq(), tick + 1);
+    ASSERT_EQ(js.stamp_ns(), static_cast<std::int64_t>(tick) * period_ns - pipeline.delay_ns());
+    ASSERT_EQ(js.source_delay_ns(), pipeline.delay_ns());
+    if (tick < 200) continue;  // filter transient
+    const double t_stamp = static_cast<double>(js.stamp_ns()) * 1e-9;
+    const auto at = [&](double t, int c) {  // truth interpolated at time t
+      const double pos = t * rate;
+      const auto i = static_cast<Eigen::Index>(std::floor(pos));
+      const double a = pos - static_cast<double>(i);
+      return std::pair<double, double>{(1 - a) * truth.truth.velocity(i, c) + a * truth.truth.velocity(i + 1, c),
+                                       (1 - a) * truth.truth.angles_rad(i, c) + a * truth.truth.angles_rad(i + 1, c)};
+    };
+    for (int c = 0; c < 6; ++c) {
+      const auto i = static_cast<std::size_t>(c);
+      ASSERT_TRUE(js.velocity_valid()[i] && js.angle_valid()[i]);
+      err_at_stamp += std::pow(js.velocity_rad_s()[i] - at(t_stamp, c).first, 2);
+      err_at_tick += std::pow(js.velocity_rad_s()[i] - truth.truth.velocity(static_cast<Eigen::Index>(tick), c), 2);
+      angle_err = std::max(angle_err, std::abs(js.angle_rad()[i] - at(t_stamp, c).second));
+    }
+    ++n;
+  }
+  EXPECT_GT(warming, 0) << "nothing is published before the filter settled";
+  EXPECT_LT(warming, 50);
+  const double rms_stamp = std::sqrt(err_at_stamp / (6 * n)), rms_tick = std::sqrt(err_at_tick / (6 * n));
+  std::printf("velocity RMS error vs truth: %.4f rad/s at the stamp, %.4f rad/s at the tick\n", rms_stamp, rms_tick);
+  EXPECT_LT(rms_stamp, 0.35 * rms_tick) << "stamping at tick - delay must explain most of the filter lag: "
+                                        << rms_stamp << " vs " << rms_tick << " rad/s";
+  EXPECT_LT(angle_err, 1e-3) << "the angle is interpolated to the stamp";
+}
+
+TEST(BridgePipeline, AMissingReadingInvalidatesTheChannelUntilItsFilterSettled) {
+  const double rate = 100.0;
+  SynthConfig cfg = clean(rate, 30.0);
+  cfg.dropout_rate_hz = 0.2;
+  cfg.dropout_length_s = 0.1;
+  const SynthSubject subject = random_subject("n1", 9);
+  const SynthTrial st = synthesize_walk(subject, cfg);
+  JointPipeline pipeline(std::make_unique<SyntheticSource>(subject, cfg, false, false), rate, 15.0);
+  msg::JointState js;
+  int invalid_after_dropout = 0, dropouts = 0;
+  bool in_dropout = false;
+  for (std::uint64_t tick = 0; tick < static_cast<std::uint64_t>(st.trial.samples()); ++tick) {
+    if (pipeline.produce(tick, static_cast<std::int64_t>(tick) * 10'000'000, 0, js) != JointPipeline::Produced::kSample) continue;
+    const bool dropped = st.truth.dropped[tick];
+    if (dropped && !in_dropout) ++dropouts;
+    if (!dropped && in_dropout) invalid_after_dropout += js.velocity_valid()[0] ? 0 : 1;
+    if (dropped) {
+      for (bool v : js.velocity_valid()) EXPECT_FALSE(v);
+    }
+    for (double v : js.velocity_rad_s()) ASSERT_TRUE(std::isfinite(v)) << "never NaN on the wire";
+    for (double a : js.angle_rad()) ASSERT_TRUE(std::isfinite(a));
+    in_dropout = dropped;
+  }
+  EXPECT_GT(dropouts, 0);
+  EXPECT_EQ(invalid_after_dropout, dropouts) << "the first sample after each dropout is still settling";
+}
+
+}  // namespace
+}  // namespace gaitcast::bridge
