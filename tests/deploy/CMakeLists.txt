@@ -1,0 +1,132 @@
+# Deployment tests: the Fast DDS profiles in deploy/profiles, DDS Security with a test PKI,
+# two hosts in network namespaces, Cyclone DDS interop, `gaitcast record`.
+# Domain ids 160-179 are reserved for these tests (tests/integration uses 140-159).
+# Until the real services exist, a stand-in publisher/subscriber of the real IDL types
+# (gaitcast-dds-probe) plays their part; README.md here says how the services plug in.
+
+set(deploy_dir ${CMAKE_SOURCE_DIR}/deploy)
+set(deploy_out ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(gaitcast-dds-probe gaitcast_dds_probe.cpp)
+target_link_libraries(gaitcast-dds-probe PRIVATE gaitcast_dds gaitcast_runtime CLI11::CLI11)
+
+# libfastrtps 2.9 trips ASan's new-delete-type-mismatch check (see tests/integration).
+set(deploy_env "")
+if(GAITCAST_SANITIZE STREQUAL "address")
+  set(deploy_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
+
+# --- fixtures: a fresh test PKI and loopback renderings of the networked profiles ----------
+add_test(NAME deploy_make_test_pki
+         COMMAND ${deploy_dir}/security/make-test-pki --out ${deploy_out}/test-pki)
+set_tests_properties(deploy_make_test_pki PROPERTIES FIXTURES_SETUP test_pki TIMEOUT 60
+                     LABELS deploy-security)
+
+# exo-labpc and discovery-server with every address 127.0.0.1: the same XML, validated on
+# this host without leaving loopback (the two-host tests below use real veth addresses).
+add_test(NAME deploy_render_loopback_profiles
+         COMMAND ${deploy_dir}/profiles/render ${deploy_dir}/profiles/exo-labpc.xml
+                 -o ${deploy_out}/profiles/exo-labpc-loopback.xml
+                 -s GAITCAST_EXO_IP=127.0.0.1 -s GAITCAST_LABPC_IP=127.0.0.1)
+add_test(NAME deploy_render_loopback_ds_profile
+         COMMAND ${deploy_dir}/profiles/render ${deploy_dir}/profiles/discovery-server.xml
+                 -o ${deploy_out}/profiles/discovery-server-loopback.xml
+                 -s GAITCAST_EXO_IP=127.0.0.1 -s GAITCAST_LABPC_IP=127.0.0.1
+                 -s GAITCAST_DS_IP=127.0.0.1)
+set_tests_properties(deploy_render_loopback_profiles deploy_render_loopback_ds_profile
+                     PROPERTIES FIXTURES_SETUP loopback_profiles TIMEOUT 30 LABELS deploy)
+
+# gaitcast_add_deploy_gtest(<name> LABEL <one label> SOURCES ... [LIBS ...] [FIXTURES <one>])
+# gtest_discover_tests flattens PROPERTIES into key/value pairs, so a value must be a single
+# non-empty word: one label each ("deploy-security" still matches `ctest -L deploy`, which
+# takes a regular expression), and optional properties only when set.
+function(gaitcast_add_deploy_gtest name)
+  cmake_parse_arguments(T "" "LABEL;FIXTURES" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE gaitcast_dds_test_support gaitcast_dds gaitcast_runtime
+                                        GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE GAITCAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             GAITCAST_DEPLOY_TEST_DIR="${deploy_out}")
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration)
+  set(props TIMEOUT 60 LABELS ${T_LABEL})
+  if(deploy_env)
+    list(APPEND props ENVIRONMENT ${deploy_env})
+  endif()
+  if(T_FIXTURES)
+    list(APPEND props FIXTURES_REQUIRED ${T_FIXTURES})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+endfunction()
+
+gaitcast_add_deploy_gtest(test_deploy_profiles LABEL deploy SOURCES test_deploy_profiles.cpp
+                          FIXTURES loopback_profiles)
+gaitcast_add_deploy_gtest(test_dds_security LABEL deploy-security SOURCES test_dds_security.cpp
+                          FIXTURES test_pki)
+gaitcast_add_deploy_gtest(test_record_session LABEL deploy SOURCES test_record_session.cpp
+                          LIBS gaitcast_record)
+
+# --- Cyclone DDS interop: a C subscriber built from the same IDL by Cyclone's idlc ---------
+find_program(GAITCAST_CYCLONE_IDLC idlc)
+find_package(CycloneDDS QUIET)
+if(GAITCAST_CYCLONE_IDLC AND CycloneDDS_FOUND)
+  set(cyclone_out ${CMAKE_CURRENT_BINARY_DIR}/cyclone_idl)
+  add_custom_command(
+    OUTPUT ${cyclone_out}/gaitcast.c ${cyclone_out}/gaitcast.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cyclone_out}
+    COMMAND ${GAITCAST_CYCLONE_IDLC} -o ${cyclone_out} ${GAITCAST_IDL_FILES}
+    DEPENDS ${GAITCAST_IDL_FILES}
+    COMMENT "idlc (Cyclone DDS): C types for gaitcast-cyclone-sub"
+    VERBATIM)
+  add_executable(gaitcast-cyclone-sub cyclone_subscriber.c ${cyclone_out}/gaitcast.c)
+  target_include_directories(gaitcast-cyclone-sub PRIVATE ${cyclone_out})
+  target_link_libraries(gaitcast-cyclone-sub PRIVATE CycloneDDS::ddsc)
+
+  add_test(NAME deploy_cyclone_interop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop.sh
+                   $<TARGET_FILE:gaitcast-cyclone-sub> $<TARGET_FILE:gaitcast-dds-probe>)
+  set_tests_properties(deploy_cyclone_interop PROPERTIES TIMEOUT 60 LABELS "deploy;dds;interop"
+                       ENVIRONMENT "${deploy_env}")
+else()
+  message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: no interop test")
+endif()
+
+# --- two hosts in network namespaces (root only; exit 77 = skipped) ------------------------
+foreach(kind exo-labpc discovery-server discovery-server-xml)
+  add_test(NAME deploy_two_host_${kind}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${kind}
+                   $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out})
+  # RUN_SERIAL: fastdds discovery and the capture are cheap, but three pairs of namespaces
+  # with eight DDS processes each would compete for this 2-core machine's CPU.
+  set_tests_properties(deploy_two_host_${kind} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "deploy;dds;netns" ENVIRONMENT "${deploy_env}")
+endforeach()
+
+# --- gaitcast record with a stand-in encoder-bridge ----------------------------------------
+add_test(NAME deploy_record
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_test.sh $<TARGET_FILE:gaitcast>
+                 $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out})
+set_tests_properties(deploy_record PROPERTIES TIMEOUT 60 LABELS "deploy;dds"
+                     ENVIRONMENT "${deploy_env}")
+
+# --- systemd units and the render script's refusals ----------------------------------------
+add_test(NAME deploy_systemd_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh)
+set_tests_properties(deploy_systemd_verify PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS deploy)
+add_test(NAME deploy_render_refuses_missing_values
+         COMMAND ${deploy_dir}/profiles/render ${deploy_dir}/profiles/exo-labpc.xml
+                 -o ${deploy_out}/profiles/never-written.xml -s GAITCAST_EXO_IP=10.0.0.1)
+set_tests_properties(deploy_render_refuses_missing_values PROPERTIES TIMEOUT 30 LABELS deploy
+                     PASS_REGULAR_EXPRESSION "needs GAITCAST_LABPC_IP")
+add_test(NAME deploy_render_refuses_bad_address
+         COMMAND ${deploy_dir}/profiles/render ${deploy_dir}/profiles/exo-labpc.xml
+                 -o ${deploy_out}/profiles/never-written.xml
+                 -s GAITCAST_EXO_IP=10.0.0.1 -s GAITCAST_LABPC_IP=lab-pc.local)
+set_tests_properties(deploy_render_refuses_bad_address PROPERTIES TIMEOUT 30 LABELS deploy
+                     PASS_REGULAR_EXPRESSION "is not an IPv4 address")
+
+# --- encryption visible on the wire (capture on lo; root only) ------------------------------
+add_test(NAME deploy_secure_wire
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_wire_test.sh
+                 $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out}/test-pki)
+set_tests_properties(deploy_secure_wire PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+                     FIXTURES_REQUIRED test_pki LABELS "deploy-security;dds"
+                     ENVIRONMENT "${deploy_env}")

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# `gaitcast record` end to end on loopback: a stand-in encoder-bridge (gaitcast-dds-probe)
+# publishes joint_state for two subjects, with every 50th sample lost; the recorder keeps one
+# subject, is stopped with SIGINT, and must have written a trial in the training format whose
+# angles are the published ones (degrees, uniform time), the events given by --events, a
+# .recording.json note and a summary with the counts. Then: no publisher -> exit 1.
+#
+#   record_test.sh GAITCAST PROBE OUT_DIR
+# Later the real encoder-bridge can replace the probe: GAITCAST_RECORD_PUBLISHER (a command
+# publishing subject rec1 on $GAITCAST_DDS_DOMAIN; the angle check then needs its source).
+set -euo pipefail
+
+gaitcast="$1"
+probe="$2"
+out="$3/record-test"
+export GAITCAST_DDS_DOMAIN=176
+rm -rf "$out"
+mkdir -p "$out"
+pids=()
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+
+# Foot-switch log on the source's monotonic clock: the probe stamps sample k at 1000 s + (k-1)/100.
+cat >"$out/footswitch.csv" <<EOF
+time_s,side,event
+1000.2,L,IC
+1000.7,R,IC
+1001.2,L,IC
+1001.7,R,IC
+1002.2,L,IC
+1002.7,R,IC
+1005.0,L,IC
+EOF
+
+"$gaitcast" record --subject rec1 --out "$out/trials" --events "$out/footswitch.csv" \
+  >"$out/record.out" 2>"$out/record.err" &
+rec=$!
+pids+=("$rec")
+
+publisher="${GAITCAST_RECORD_PUBLISHER:-'$probe' pub --topic joint_state --subject rec1 --count 300 --rate 100 --drop-every 50 --t0-ns 1000000000000 --linger 0.5 &
+'$probe' pub --topic joint_state --subject other1 --count 300 --rate 100 --t0-ns 1000000000000 --linger 0.5 &
+wait}"
+bash -c "$publisher" >"$out/pub.log" 2>&1 || { echo "FAIL: publisher"; cat "$out/pub.log"; exit 1; }
+sleep 0.5
+kill -INT "$rec"
+rc=0
+wait "$rec" || rc=$?
+pids=()
+cat "$out/record.err" >&2
+cat "$out/record.out"
+[ $rc -eq 0 ] || { echo "FAIL: gaitcast record exited $rc"; exit 1; }
+
+python3 - "$out" <<'EOF'
+import csv, glob, json, math, os, sys
+out = sys.argv[1]
+summary = dict(kv.split("=", 1) for kv in open(f"{out}/record.out").read().split()[1:])
+def check(cond, msg):
+    if not cond:
+        print("FAIL:", msg); sys.exit(1)
+check(summary["subject"] == "rec1", summary)
+check(summary["trials"] == "1", f"expected one trial: {summary}")
+check(int(summary["seq_missing"]) >= 5, f"the 5 lost samples must be counted: {summary}")
+check(int(summary["dropped_invalid"]) == 0 and int(summary["dropped_not_increasing"]) == 0, summary)
+trials = sorted(glob.glob(f"{out}/trials/*.csv"))
+angles = [t for t in trials if not t.endswith("_events.csv")]
+check(len(angles) == 1 and os.path.basename(angles[0]).startswith("rec1_rec"), f"files: {trials}")
+stem = angles[0][:-4]
+check(not glob.glob(f"{out}/trials/other1*"), "the other subject was recorded")
+note = json.load(open(stem + ".recording.json"))
+rows = list(csv.reader(open(angles[0])))
+check(rows[0] == ["time_s", "hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"], rows[0])
+data = [[float(x) for x in r] for r in rows[1:]]
+check(len(data) == int(summary["rows_written"]) and len(data) >= 280, f"{len(data)} rows")
+dt = [b[0] - a[0] for a, b in zip(data, data[1:])]
+check(max(abs(d - 0.01) for d in dt) < 1e-6, "time is not uniform at 100 Hz")
+# tests/deploy/standin_samples.hpp
+amp = [0.4, 0.6, 0.25, 0.4, 0.6, 0.25]
+pha = [0.0, 1.0, 2.0, math.pi, math.pi + 1.0, math.pi + 2.0]
+off = [0.1, 0.3, 0.0, 0.1, 0.3, 0.0]
+shift = (note["t0_stamp_ns"] - 1_000_000_000_000) / 1e9
+worst = 0.0
+for r in data:
+    t = shift + r[0]
+    for c in range(6):
+        expect = math.degrees(off[c] + amp[c] * math.sin(2 * math.pi * t + pha[c]))
+        worst = max(worst, abs(r[1 + c] - expect))
+check(worst < 0.1, f"angles differ from the published ones by up to {worst:.4f} deg")
+events = list(csv.reader(open(stem + "_events.csv")))
+check(events[0] == ["time_s", "side", "event"] and len(events) == 7,
+      f"expected the 6 footswitch events inside the trial: {events}")
+check(note["events"] == 6 and note["t0_stamp_ns"] >= 1_000_000_000_000, note)
+print(f"record check: {len(data)} rows, max angle error {worst:.5f} deg, 6 events, summary {summary}")
+EOF
+
+# Nothing published: a clear failure, not an empty trial.
+rc=0
+"$gaitcast" record --subject nobody --out "$out/empty" --duration 1.5 >"$out/empty.out" 2>"$out/empty.err" || rc=$?
+[ $rc -eq 1 ] && grep -q "nothing recorded" "$out/empty.err" \
+  || { echo "FAIL: recording nothing should exit 1 with a message (rc $rc)"; cat "$out/empty.err"; exit 1; }
+echo "PASS: gaitcast record"
