@@ -18,6 +18,9 @@ set(GAITCAST_SANITIZE "none" CACHE STRING "Sanitizer build: none, address (ASan+
 set_property(CACHE GAITCAST_SANITIZE PROPERTY STRINGS none address thread)
 option(GAITCAST_BUILD_DDS "Build the Fast DDS services" ON)
 option(GAITCAST_BUILD_TESTS "Build tests and benchmarks" ON)
+# libFuzzer targets of tests/fuzz (deploy/fuzz). Clang only; everything is then compiled with
+# ASan+UBSan and libFuzzer's coverage instrumentation. Build them with --target gaitcast_fuzzers.
+option(GAITCAST_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(GAITCAST_SANITIZE STREQUAL "address")
@@ -28,6 +31,17 @@ elseif(GAITCAST_SANITIZE STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 elseif(NOT GAITCAST_SANITIZE STREQUAL "none")
   message(FATAL_ERROR "GAITCAST_SANITIZE must be none, address or thread (got '${GAITCAST_SANITIZE}')")
+endif()
+if(GAITCAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GAITCAST_FUZZ needs clang: configure with CC=clang CXX=clang++ (got ${CMAKE_CXX_COMPILER_ID})")
+  endif()
+  if(NOT GAITCAST_SANITIZE STREQUAL "none")
+    message(FATAL_ERROR "GAITCAST_FUZZ already builds with ASan+UBSan: leave GAITCAST_SANITIZE at none")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Executables land next to each other in build/bin so scripts find them in one place.

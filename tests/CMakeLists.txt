@@ -13,6 +13,8 @@ function(gaitcast_add_test name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(fuzz)
+add_subdirectory(security)
 if(GAITCAST_BUILD_DDS)
   add_subdirectory(integration)
   add_subdirectory(system)

@@ -2,6 +2,13 @@
 # rate-limited warnings, Fast DDS log routing, SIGINT/SIGTERM handling, hand-off queues and
 # removal of /dev/shm files left by dead Fast DDS processes. No math, no DDS entities.
 find_package(Threads REQUIRED)
+
+# gaitcast_file_security: refusal of writable-by-others model/config files (file_security.hpp).
+# No dependencies (POSIX only), so tools and tests can use it without spdlog or Fast DDS.
+add_library(gaitcast_file_security STATIC file_security.cpp)
+target_include_directories(gaitcast_file_security PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set_target_properties(gaitcast_file_security PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(gaitcast_runtime STATIC
   logging.cpp
   rate_limited_log.cpp
@@ -10,5 +17,5 @@ add_library(gaitcast_runtime STATIC
   shm_cleanup.cpp
 )
 target_include_directories(gaitcast_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(gaitcast_runtime PUBLIC spdlog::spdlog fastrtps Threads::Threads)
+target_link_libraries(gaitcast_runtime PUBLIC gaitcast_file_security spdlog::spdlog fastrtps Threads::Threads)
 set_target_properties(gaitcast_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
