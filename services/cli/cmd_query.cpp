@@ -94,9 +94,11 @@ Command add_query(CLI::App& app) {
   sub->add_option("--subject", o->subject, "Subject id")->required();
   sub->add_option("--horizons", o->horizons, "Horizons, s (comma-separated)")->delimiter(',')->capture_default_str();
   sub->add_option("--signals", o->signals, "Signals: angle,velocity,acceleration,jerk")->capture_default_str();
-  sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  sub->add_option("--profiles-file", o->profiles_file, "Fast DDS XML profiles file");
-  sub->add_option("--profile", o->profile, "Participant profile (default: loopback-only QoS)");
+  sub->add_option("--domain", o->domain, "DDS domain id")->envname("GAITCAST_DDS_DOMAIN")->check(CLI::Range(0, 232))->capture_default_str();
+  sub->add_option("--profiles-file", o->profiles_file,
+                  "Fast DDS XML profiles file (default: $FASTRTPS_DEFAULT_PROFILES_FILE)");
+  sub->add_option("--profile", o->profile, "Participant profile (default: loopback-only QoS)")
+      ->envname("GAITCAST_DDS_PROFILE");
   sub->add_option("--transports", o->transports, "Loopback transports: udp or udp+shm")
       ->check(CLI::IsMember({"udp", "udp+shm"}))->capture_default_str();
   sub->add_option("--client-id", o->client_id, "Client id (default query-<pid>)");
