@@ -83,17 +83,19 @@ void BM_Step(benchmark::State& state, MheFormulation formulation, int m, int N) 
   Predictor pred(*model);
   HorizonPrediction hp;
   EventPrediction ep;
-  // Warm up: lock on and fill the window (2 s).
+  // Warm up: lock on (start-up at 0.6 s) and fill the window: 2 s, or 1 s for the full
+  // formulation, whose steps at N = 20 take seconds (still >= 2 windows of tracking).
+  const std::size_t warm = formulation == MheFormulation::Full ? 100 : 200;
   std::size_t i = 0;
-  for (; i < 200; ++i) est.step(f.walk[i]);
+  for (; i < warm; ++i) est.step(f.walk[i]);
   std::vector<double> us;
   us.reserve(100000);
   double evaluations = 0.0;
   double t_offset = 0.0;
-  const double span = f.walk.back().t_s - f.walk[200].t_s + 0.01;
+  const double span = f.walk.back().t_s - f.walk[warm].t_s + 0.01;
   for (auto _ : state) {
     if (i == f.walk.size()) {  // wrap around, keeping time increasing
-      i = 200;
+      i = warm;
       t_offset += span;
     }
     VelocitySample s = f.walk[i];
@@ -128,7 +130,9 @@ int register_all() {
         auto* b = benchmark::RegisterBenchmark(name.c_str(), BM_Step, f, m, N)->Unit(benchmark::kMicrosecond);
         // The full formulation at large windows costs tens to hundreds of ms per step:
         // bound its iterations so the whole suite stays within minutes.
-        if (f == MheFormulation::Full) b->Iterations(N >= 10 ? 200 : 1000);
+        // At N = 20 a full step is 0.3-3 s (dense SLSQP on up to 378 variables, 200 evaluations),
+        // so those rows time 30 steps: their p99 is then the maximum of 30.
+        if (f == MheFormulation::Full) b->Iterations(N >= 20 ? 30 : N >= 10 ? 200 : 1000);
         else b->Iterations(3000);
       }
     }
