@@ -130,3 +130,58 @@ add_test(NAME deploy_secure_wire
 set_tests_properties(deploy_secure_wire PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
                      FIXTURES_REQUIRED test_pki LABELS "deploy-security;dds"
                      ENVIRONMENT "${deploy_env}")
+
+# --- the REAL services in the deployment scenarios ------------------------------------------
+# A model and two walks for them (synthetic, a few seconds), shared by the tests below.
+set(services_fixture ${deploy_out}/services)
+add_test(NAME deploy_services_fixture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/services_fixture.sh $<TARGET_FILE:gaitcast> ${deploy_out})
+set_tests_properties(deploy_services_fixture PROPERTIES FIXTURES_SETUP services_model TIMEOUT 60
+                     LABELS deploy)
+set(services_bin $<TARGET_FILE_DIR:gaitcast-estimator>)
+
+# Two hosts: bridge + estimator in ns exo, prediction + the example controller in ns labpc.
+foreach(kind exo-labpc discovery-server-xml)
+  add_test(NAME deploy_two_host_services_${kind}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_host_services.sh ${kind} ${services_bin}
+                   ${services_fixture}/model.json $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out})
+  set_tests_properties(deploy_two_host_services_${kind} PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE FIXTURES_REQUIRED services_model
+                       LABELS "deploy;dds;netns;services" ENVIRONMENT "${deploy_env}")
+endforeach()
+
+# Cyclone DDS subscriber <- the real estimator and prediction service (domain 172).
+if(TARGET gaitcast-cyclone-sub)
+  add_test(NAME deploy_cyclone_interop_services
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop_services.sh
+                   $<TARGET_FILE:gaitcast-cyclone-sub> $<TARGET_FILE:gaitcast-dds-probe> ${services_bin}
+                   ${services_fixture}/model.json ${services_fixture}/walk/synth01_walk.csv)
+  set_tests_properties(deploy_cyclone_interop_services PROPERTIES TIMEOUT 60
+                       FIXTURES_REQUIRED services_model LABELS "deploy;dds;interop;services"
+                       ENVIRONMENT "${deploy_env}")
+endif()
+
+# gaitcast record <- the real encoder-bridge; angles checked against its source (domain 175).
+add_test(NAME deploy_record_services
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_services.sh $<TARGET_FILE:gaitcast>
+                 $<TARGET_FILE:gaitcast-dds-probe> ${services_bin}
+                 ${services_fixture}/rec/synth01_walk.csv ${deploy_out})
+set_tests_properties(deploy_record_services PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED services_model
+                     LABELS "deploy;dds;services" ENVIRONMENT "${deploy_env}")
+
+# DDS Security with the real services and clients (domain 177).
+add_test(NAME deploy_secure_services
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_services_test.sh ${services_bin}
+                 $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out}/test-pki
+                 ${services_fixture}/model.json ${services_fixture}/walk/synth01_walk.csv ${deploy_out})
+set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
+                     FIXTURES_REQUIRED "test_pki;services_model" LABELS "deploy-security;dds;services"
+                     ENVIRONMENT "${deploy_env}")
+
+# The demo itself, short (synthetic data, 10 s walk, domain 171): exit 0 only when the controller
+# got events and replies and deploy/demo-summary found the data consistent with the truth.
+set(demo_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo
+             GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=171 ${deploy_env})
+add_test(NAME deploy_demo COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
+set_tests_properties(deploy_demo PROPERTIES TIMEOUT 90 LABELS "deploy;dds;services"
+                     ENVIRONMENT "${demo_env}")

@@ -6,14 +6,18 @@
 # .recording.json note and a summary with the counts. Then: no publisher -> exit 1.
 #
 #   record_test.sh GAITCAST PROBE OUT_DIR
-# Later the real encoder-bridge can replace the probe: GAITCAST_RECORD_PUBLISHER (a command
-# publishing subject rec1 on $GAITCAST_DDS_DOMAIN; the angle check then needs its source).
+# With the real encoder-bridge (record_services.sh): GAITCAST_RECORD_PUBLISHER is a command
+# publishing subject rec1 (and other subjects) on $GAITCAST_DDS_DOMAIN and ending by itself,
+# GAITCAST_RECORD_SOURCE the trial file it replays once at 100 Hz. The angles are then checked
+# against that file (after finding the recording's start in it), the foot-switch events are
+# placed on the monotonic clock around the recording, and no sample may be lost.
 set -euo pipefail
 
 gaitcast="$1"
 probe="$2"
-out="$3/record-test"
-export GAITCAST_DDS_DOMAIN=176
+source_file="${GAITCAST_RECORD_SOURCE:-}"
+out="$3/record-test${source_file:+-services}"
+export GAITCAST_DDS_DOMAIN="${GAITCAST_DDS_DOMAIN:-176}"
 rm -rf "$out"
 mkdir -p "$out"
 pids=()
@@ -24,6 +28,7 @@ cleanup() {
 trap cleanup EXIT
 
 # Foot-switch log on the source's monotonic clock: the probe stamps sample k at 1000 s + (k-1)/100.
+if [ -z "$source_file" ]; then
 cat >"$out/footswitch.csv" <<EOF
 time_s,side,event
 1000.2,L,IC
@@ -34,6 +39,17 @@ time_s,side,event
 1002.7,R,IC
 1005.0,L,IC
 EOF
+else
+  # The real bridge stamps with CLOCK_MONOTONIC from now on (python's time.monotonic() is the
+  # same clock): events every 0.5 s from 2 s to 4.5 s, and one long after the end.
+  python3 -c '
+import time
+t = time.monotonic()
+print("time_s,side,event")
+for k in range(6):
+    print("%.6f,%s,IC" % (t + 2.0 + 0.5 * k, "LR"[k % 2]))
+print("%.6f,L,IC" % (t + 600))' >"$out/footswitch.csv"
+fi
 
 "$gaitcast" record --subject rec1 --out "$out/trials" --events "$out/footswitch.csv" \
   >"$out/record.out" 2>"$out/record.err" &
@@ -53,16 +69,21 @@ cat "$out/record.err" >&2
 cat "$out/record.out"
 [ $rc -eq 0 ] || { echo "FAIL: gaitcast record exited $rc"; exit 1; }
 
-python3 - "$out" <<'EOF'
+python3 - "$out" "$source_file" <<'EOF'
 import csv, glob, json, math, os, sys
-out = sys.argv[1]
+out, source = sys.argv[1], sys.argv[2]
 summary = dict(kv.split("=", 1) for kv in open(f"{out}/record.out").read().split()[1:])
 def check(cond, msg):
     if not cond:
         print("FAIL:", msg); sys.exit(1)
 check(summary["subject"] == "rec1", summary)
 check(summary["trials"] == "1", f"expected one trial: {summary}")
-check(int(summary["seq_missing"]) >= 5, f"the 5 lost samples must be counted: {summary}")
+if source:
+    # (not dds_lost: Fast DDS 2.9 counts the other subject's samples, which the same writer
+    # sends and the reader's content filter drops, as "lost")
+    check(int(summary["seq_missing"]) == 0, f"samples lost on loopback: {summary}")
+else:
+    check(int(summary["seq_missing"]) >= 5, f"the 5 lost samples must be counted: {summary}")
 check(int(summary["dropped_invalid"]) == 0 and int(summary["dropped_not_increasing"]) == 0, summary)
 trials = sorted(glob.glob(f"{out}/trials/*.csv"))
 angles = [t for t in trials if not t.endswith("_events.csv")]
@@ -76,6 +97,46 @@ data = [[float(x) for x in r] for r in rows[1:]]
 check(len(data) == int(summary["rows_written"]) and len(data) >= 280, f"{len(data)} rows")
 dt = [b[0] - a[0] for a, b in zip(data, data[1:])]
 check(max(abs(d - 0.01) for d in dt) < 1e-6, "time is not uniform at 100 Hz")
+if source:
+    # The bridge replays the 100 Hz source at 100 Hz: tick k publishes, stamped one filter
+    # delay earlier, the source's angle linearly interpolated to that instant
+    # (joint_pipeline.cpp). So the recording is the source, shifted by an unknown start:
+    # find it (coarse 1 ms grid, then 0.01 ms), then every angle must match.
+    src = [[float(x) for x in r] for r in list(csv.reader(open(source)))[1:]]
+    sdt = src[1][0] - src[0][0]
+    def at(t, c):
+        pos = t / sdt
+        i = int(math.floor(pos))
+        if i < 0 or i + 1 >= len(src):
+            return None
+        f = pos - i
+        return (1 - f) * src[i][1 + c] + f * src[i + 1][1 + c]
+    def err(shift, rows):
+        worst = 0.0
+        for r in rows:
+            for c in range(6):
+                v = at(shift + r[0], c)
+                if v is None:
+                    return float("inf")
+                worst = max(worst, abs(r[1 + c] - v))
+        return worst
+    probe_rows = data[::10]
+    best = min((err(k * 1e-3, probe_rows), k * 1e-3) for k in range(0, 1000))
+    best = min((err(best[1] + k * 1e-5, probe_rows), best[1] + k * 1e-5) for k in range(-100, 101))
+    worst = err(best[1], data)
+    check(worst < 0.01, f"recorded angles differ from {source} by up to {worst:.4f} deg (start {best[1]:.5f} s)")
+    span = data[-1][0]
+    check(span > src[-1][0] - 0.5, f"recording covers {span:.2f} s of the {src[-1][0]:.2f} s source")
+    t0 = note["t0_stamp_ns"] / 1e9
+    fs = [(float(r[0]), r[1]) for r in list(csv.reader(open(f"{out}/footswitch.csv")))[1:]]
+    inside = [(t - t0, s) for t, s in fs if 0 <= t - t0 <= span]
+    events = list(csv.reader(open(stem + "_events.csv")))
+    check(len(inside) >= 3 and len(events) == 1 + len(inside), f"events {events} vs footswitch inside {inside}")
+    for (t, s), r in zip(inside, events[1:]):
+        check(abs(float(r[0]) - t) < 1e-4 and r[1] == s and r[2] == "IC", f"event {r} != {t, s}")
+    print(f"record check (real encoder-bridge): {len(data)} rows = the source from {best[1]:.4f} s, "
+          f"max angle error {worst:.6f} deg, {len(inside)} events on the trial's axis, summary {summary}")
+    sys.exit(0)
 # tests/deploy/standin_samples.hpp
 amp = [0.4, 0.6, 0.25, 0.4, 0.6, 0.25]
 pha = [0.0, 1.0, 2.0, math.pi, math.pi + 1.0, math.pi + 2.0]

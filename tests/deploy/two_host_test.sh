@@ -80,7 +80,7 @@ fi
 rc=0
 "$deploy/netns-two-hosts" --exo-ip $exo_ip --labpc-ip $labpc_ip "${args[@]}" || rc=$?
 [ $rc -eq 77 ] && { echo "SKIP: network namespaces unavailable"; exit 77; }
-grep -h '^probe:' "$out"/logs/*.log 2>/dev/null || true
+grep -hE '^(probe|controller):' "$out"/logs/*.log 2>/dev/null || true
 [ $rc -eq 0 ] || { echo "FAIL: two-host run with profile $kind failed (logs: $out/logs)"; exit 1; }
 
 if [ -f "$out/link.pcap" ]; then
