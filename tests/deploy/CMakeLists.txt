@@ -1,8 +1,9 @@
 # Deployment tests: the Fast DDS profiles in deploy/profiles, DDS Security with a test PKI,
 # two hosts in network namespaces, Cyclone DDS interop, `gaitcast record`.
 # Domain ids 160-179 are reserved for these tests (tests/integration uses 140-159).
-# Until the real services exist, a stand-in publisher/subscriber of the real IDL types
-# (gaitcast-dds-probe) plays their part; README.md here says how the services plug in.
+# Each scenario runs twice: with a stand-in publisher/subscriber of the real IDL types
+# (gaitcast-dds-probe), which checks profiles and transports on their own, and with the real
+# services (the *_services tests at the end); README.md here says how they plug in.
 
 set(deploy_dir ${CMAKE_SOURCE_DIR}/deploy)
 set(deploy_out ${CMAKE_CURRENT_BINARY_DIR})
