@@ -98,6 +98,7 @@ void GaitEstimator::reset() {
   solver_failures_ = 0;
   nis_pos_ = nis_count_ = 0;
   nis_baseline_ = 0.0;
+  adapting_s_ = 0.0;
   pending_reinit_ = pending_diverged_ = false;
   est_ = GaitEstimate{};
   est_.x = Eigen::VectorXd::Zero(n_);
@@ -190,6 +191,7 @@ void GaitEstimator::start_initialization(bool diverged) {
   solver_failures_ = 0;
   nis_pos_ = nis_count_ = 0;
   nis_baseline_ = 0.0;
+  adapting_s_ = 0.0;
   pending_reinit_ = pending_diverged_ = false;
   arrival_.set_process_noise_scale(1.0);
 }
@@ -363,7 +365,14 @@ void GaitEstimator::update_conformance(const VelocitySample& s) {
   // Adaptive process noise against the subject's own NIS level (see EstimatorConfig).
   const double nisw = est_.nis_window_per_dof;
   if (nis_count_ == cfg_.nis_window && nis_baseline_ <= 0.0) nis_baseline_ = nisw;  // first full window
-  const bool adapting = nis_baseline_ > 0.0 && nisw > cfg_.adapt_nis_per_dof && nisw > cfg_.adapt_ratio * nis_baseline_;
+  bool adapting = nis_baseline_ > 0.0 && nisw > cfg_.adapt_nis_per_dof && nisw > cfg_.adapt_ratio * nis_baseline_;
+  adapting_s_ = adapting ? adapting_s_ + std::max(tau, 0.0) : 0.0;
+  if (adapting && adapting_s_ > cfg_.adapt_max_s) {
+    // Still high after adapt_max_s: the new level is the baseline (see EstimatorConfig::adapt_max_s).
+    nis_baseline_ = nisw;
+    adapting_s_ = 0.0;
+    adapting = false;
+  }
   if (nis_baseline_ > 0.0 && !adapting) {
     const double alpha = std::min(1.0, std::max(tau, 0.0) / cfg_.adapt_baseline_s);
     nis_baseline_ += alpha * (nisw - nis_baseline_);

@@ -58,6 +58,7 @@ void validate(const EstimatorConfig& c) {
   check(pos(c.adapt_nis_per_dof), "adapt_nis_per_dof", c.adapt_nis_per_dof, "> 0");
   check(std::isfinite(c.adapt_ratio) && c.adapt_ratio >= 1, "adapt_ratio", c.adapt_ratio, ">= 1");
   check(pos(c.adapt_baseline_s), "adapt_baseline_s", c.adapt_baseline_s, "> 0 s");
+  check(pos(c.adapt_max_s), "adapt_max_s", c.adapt_max_s, "> 0 s");
   check(std::isfinite(c.max_variance_scale) && c.max_variance_scale >= 1, "max_variance_scale", c.max_variance_scale, ">= 1");
   check(std::isfinite(c.adapt_q_factor) && c.adapt_q_factor >= 1 && c.adapt_q_factor <= 1e6, "adapt_q_factor",
         c.adapt_q_factor, "[1, 1e6]");

@@ -100,6 +100,15 @@ struct EstimatorConfig {
   double adapt_ratio = 3.0;
   double adapt_baseline_s = 5.0;
   double adapt_q_factor = 100.0;
+  /// The boost lasts at most this long without a break; a NIS level still high after it is
+  /// the new normal (e.g. a speed the model fits less well) and becomes the baseline. Without
+  /// this limit the baseline, frozen while adapting, never caught up: after a sudden 1.5x
+  /// speed-up on synthetic walks the boost stayed on for good and v wandered +-7 % around the
+  /// truth, never within 3 % for half a stride (tests/unit/test_estimator_faults.cpp,
+  /// docs/reliability.md). Measured re-lock after that speed-up (ramp end to |v error| < 3 %):
+  /// 0.27 s at 0.5 s and 0.75 s, 0.93 s at 1 s, 1.17 s at 1.5 s; the LOSO regression on
+  /// cmu-walk and the synthetic accuracy tests are unchanged at 0.5 s.
+  double adapt_max_s = 0.5;
   /// Upper limit of GaitEstimate::variance_scale (the NIS baseline used to widen predictions).
   double max_variance_scale = 25.0;
 

@@ -244,9 +244,15 @@ void ConfigSchema::apply_json(const json& object, const std::string& origin) {
 void ConfigSchema::apply_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot read config file '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  apply_file_text(text.str(), path);
+}
+
+void ConfigSchema::apply_file_text(const std::string& text, const std::string& path) {
   json object;
   try {
-    object = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    object = json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e999
     throw ConfigError("config file '" + path + "' is not valid JSON: " + e.what());
   }

@@ -61,6 +61,9 @@ class ConfigSchema {
   void apply_json(const nlohmann::json& object, const std::string& origin);
   /// Reads and applies a JSON file; throws ConfigError when unreadable or malformed.
   void apply_file(const std::string& path);
+  /// The same for the contents of a config file already read (e.g. by
+  /// runtime::read_trusted_file, which checks the file it opened); `path` names it in errors.
+  void apply_file_text(const std::string& text, const std::string& path);
   /// "key=value" from the command line: the value is parsed as JSON when it is valid JSON
   /// (numbers, true/false, arrays, quoted strings) and taken as a plain string otherwise.
   void apply_override(const std::string& assignment, const std::string& origin = "--set");

@@ -8,6 +8,7 @@
 
 #include "dds/participant.hpp"
 #include "runtime/fastdds_log.hpp"
+#include "runtime/file_security.hpp"
 #include "runtime/logging.hpp"
 #include "common/stall_watchdog.hpp"
 #include "runtime/shm_cleanup.hpp"
@@ -56,7 +57,18 @@ int service_main(int argc, char** argv, const ServiceDefinition& def, CommonConf
 
   try {
     apply_common_environment(schema);
-    if (!config_file.empty()) schema.apply_file(config_file);
+    if (!config_file.empty()) {
+      // Refuse a config file others could have written (world-writable, or as root not owned
+      // by root/the service user): issue 7 item 6, docs/reliability.md "Security checks". The
+      // checked descriptor is the one read, so the file cannot be swapped in between.
+      std::string text;
+      try {
+        text = runtime::read_trusted_file(config_file, "config file", runtime::file_trust_for_process());
+      } catch (const runtime::FileSecurityError& e) {
+        throw ConfigError(std::string(e.what()) + " [" + e.reason() + "]");
+      }
+      schema.apply_file_text(text, config_file);
+    }
     for (const Shortcut& s : def.shortcuts) {
       const auto& values = shortcut_values[s.key];
       if (values.empty()) continue;

@@ -60,6 +60,7 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_int("mhe.divergence_steps", &m.divergence_steps, 1, 1000000, "steps", "Non-conforming steps before re-initializing");
   s.add_double("mhe.adapt_nis_per_dof", &m.adapt_nis_per_dof, 1e-3, inf, "", "Windowed NIS/dof above this inflates the process noise");
   s.add_double("mhe.adapt_q_factor", &m.adapt_q_factor, 1.0, 1e6, "x", "Process noise inflation factor (1 = off)");
+  s.add_double("mhe.adapt_max_s", &m.adapt_max_s, 1e-3, 3600.0, "s", "Longest inflation; a NIS level still high after it is the new baseline");
   s.add_double("mhe.gap_reset_s", &m.gap_reset_s, 1e-3, 3600.0, "s", "A gap longer than this re-initializes the estimator");
   s.add_double("mhe.event_sigma", &m.event_sigma, 1e-9, 1.0, "cycles", "Extra std of event measurements");
 }

@@ -1,5 +1,6 @@
 # System tests: the three real services (build/bin) on loopback, driven and checked by a
-# test participant and the core library in-process. Domain ids 180-209, one per TEST.
+# test participant and the core library in-process. Domain ids 180-209, 210-217 and 230 (issue
+# 7's reliability tests), one per TEST (system_support.hpp lists them).
 # A small model is trained once per build (fixture system_model) from synthetic subjects.
 set(system_model_dir ${CMAKE_CURRENT_BINARY_DIR}/model)
 add_test(NAME system_model
@@ -34,6 +35,12 @@ gaitcast_add_system_test(test_shards)
 gaitcast_add_system_test(test_clients)
 add_dependencies(test_clients gaitcast-controller-example)
 gaitcast_add_system_test(test_config)
+# Model/config file trust (issue 7 item 6): domain 230.
+gaitcast_add_system_test(test_file_trust)
+# Sensor faults end to end with recovery against the truth (issue 7 item 1): domains 210-217.
+gaitcast_add_system_test(test_sensor_faults)
+# kill -9 of the bridge / prediction service, /dev/shm of each service (issue 7 item 2): 206-209.
+gaitcast_add_system_test(test_crashes)
 # In-process, no DDS: the bridge's sources and pipeline.
 add_executable(test_bridge_pipeline test_bridge_pipeline.cpp)
 target_link_libraries(test_bridge_pipeline PRIVATE gaitcast_bridge GTest::gtest GTest::gtest_main)

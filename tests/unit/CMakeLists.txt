@@ -19,3 +19,4 @@ gaitcast_add_test(test_training SOURCES test_training.cpp)
 gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.cpp LIBS gaitcast_validation)
 # Inputs found by the fuzzers (tests/fuzz/regressions), with their expected outcome.
 gaitcast_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp)
+gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)

@@ -1,0 +1,381 @@
+// Sensor faults end to end (issue 7, item 1; docs/reliability.md "Sensor faults"): the real
+// estimator service is fed a synthetic walk with known truth by the JointInjector, a fault is
+// injected, and after it the walk continues clean. For every fault:
+// - the estimator stays up (TearDown: still running, clean exit on SIGTERM);
+// - refused samples are counted under their reason in ServiceStatus.rejected_by_reason;
+// - every published GaitState is finite and inside the estimator's bounds;
+// - the GaitState flags (conforming, nis, diverged, reinitialized, after_gap, bridging_gap,
+//   locked) show the fault;
+// - the estimator re-locks (locked, |phase error| < 3 % of a cycle on both legs, |v error| <
+//   3 %, for half a stride) within two strides after the fault ends; the time is printed
+//   ("FAULT ...") and recorded in docs/reliability.md.
+// Single bad samples of each class (NaN, Inf, duplicates, out of order, time backwards, a
+// 0.2 s gap, foreign types) are in test_bad_samples.cpp; here are the faults that last.
+// Domains 210-217 (see system_support.hpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <thread>
+
+#include "joint_injector.hpp"
+#include "system_support.hpp"
+
+namespace gaitcast::system_test {
+namespace {
+
+constexpr double kPhaseTol = 0.03;
+constexpr double kSpeedTol = 0.03;
+
+double wrap(double d) { return d - std::floor(d + 0.5); }
+
+struct Recovery {
+  double seconds = HUGE_VAL;
+  double strides = HUGE_VAL;
+  int states_after = 0;
+};
+
+class SensorFaults : public ::testing::Test {
+ protected:
+  void start(int domain, const SynthConfig& walk = default_walk()) {
+    launch_ = std::make_unique<Launcher>(domain, "faults");
+    observer_ = std::make_unique<Observer>(domain);
+    estimator_ = launch_->estimator();
+    injector_ = std::make_unique<JointInjector>(observer_->participant(), "synth01", 1, walk);
+    ASSERT_TRUE(injector_->wait_for_estimator(10s)) << estimator_->log();
+    ASSERT_TRUE(observer_->wait_for_state_writer(10s));
+    std::this_thread::sleep_for(200ms);
+  }
+  static SynthConfig default_walk() {
+    SynthConfig w;
+    w.duration_s = 60;
+    w.noise_deg = 0.2;
+    return w;
+  }
+  void TearDown() override {
+    if (!estimator_) return;
+    EXPECT_TRUE(estimator_->running()) << "the estimator died:\n" << estimator_->log();
+    estimator_->signal(SIGTERM);
+    EXPECT_EQ(estimator_->wait(10s), std::optional<int>(0)) << estimator_->log();
+  }
+  /// Publishes `count` samples at 100 Hz, each changed by `fault` (nothing published when it
+  /// returns false).
+  void publish_faulty(int count, const std::function<bool(msg::JointState&)>& fault) {
+    for (int i = 0; i < count; ++i) {
+      msg::JointState s = injector_->next();
+      if (fault(s)) injector_->publish(s);
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+  std::size_t states_after_seq(std::uint64_t seq) {
+    std::size_t n = 0;
+    for (const auto& s : observer_->states("synth01")) n += s.joint_seq() >= seq ? 1 : 0;
+    return n;
+  }
+  /// Every state finite and inside the estimator's bounds (mhe defaults: v 0.4..1.5,
+  /// phase offset 0.45..0.55, |x*| <= 5).
+  void expect_finite_and_bounded() {
+    const auto states = observer_->states("synth01");
+    ASSERT_FALSE(states.empty());
+    for (const auto& s : states) {
+      ASSERT_TRUE(std::isfinite(s.v_hz()) && std::isfinite(s.s_l()) && std::isfinite(s.s_r()) &&
+                  std::isfinite(s.nis()) && std::isfinite(s.v_std_hz()) && std::isfinite(s.s_l_std()))
+          << "state " << s.seq();
+      for (double c : s.covariance()) ASSERT_TRUE(std::isfinite(c)) << "state " << s.seq();
+      if (!s.locked() && !s.bridging_gap()) continue;  // no estimate while initializing
+      EXPECT_GE(s.v_hz(), 0.4 - 1e-9);
+      EXPECT_LE(s.v_hz(), 1.5 + 1e-9);
+      EXPECT_GE(s.phase_offset(), 0.45 - 1e-9);
+      EXPECT_LE(s.phase_offset(), 0.55 + 1e-9);
+      for (double x : s.x_star()) EXPECT_LE(std::abs(x), 5.0 + 1e-9);
+    }
+  }
+  /// Time from the fault's end (the first good sample's joint_seq) until the estimator has
+  /// tracked the truth for half a stride.
+  Recovery recovery_after(std::uint64_t first_good_seq) {
+    std::vector<std::pair<double, bool>> points;  // (walk time, ok)
+    double t_end = 0;
+    for (const auto& s : observer_->states("synth01")) {
+      if (s.bridging_gap() || s.joint_seq() < first_good_seq) continue;
+      const auto truth = injector_->truth_at(s.stamp_ns());
+      const double t = injector_->walk_time(s.stamp_ns());
+      if (s.joint_seq() == first_good_seq) t_end = t;
+      const double pe = std::max(std::abs(wrap(s.s_l() - truth.s_l)), std::abs(wrap(s.s_r() - truth.s_r)));
+      const double ve = truth.v_hz > 0 ? std::abs(s.v_hz() / truth.v_hz - 1.0) : HUGE_VAL;
+      points.emplace_back(t, s.locked() && pe < kPhaseTol && ve < kSpeedTol);
+      if (std::getenv("GAITCAST_FAULT_TRACE") && s.joint_seq() % 10 == 0)
+        std::printf("TRACE t %.2f locked %d pe %.4f ve %.4f v %.4f vtrue %.4f nis/dof %.1f\n", t, s.locked(), pe, ve,
+                    s.v_hz(), truth.v_hz, s.nis_window_per_dof());
+    }
+    std::sort(points.begin(), points.end());
+    Recovery r;
+    r.states_after = static_cast<int>(points.size());
+    if (points.empty()) return r;
+    if (t_end == 0) t_end = points.front().first;
+    const auto truth_end = injector_->truth_at(injector_->last().stamp_ns());
+    const double stride = truth_end.v_hz > 0 ? 1.0 / truth_end.v_hz : HUGE_VAL;
+    for (std::size_t a = 0; a < points.size(); ++a) {
+      if (!points[a].second) continue;
+      bool held = true;
+      std::size_t b = a;
+      for (; b < points.size() && points[b].first < points[a].first + 0.5 * stride; ++b) held = held && points[b].second;
+      if (held && b < points.size()) {
+        r.seconds = std::max(0.0, points[a].first - t_end);
+        r.strides = r.seconds / stride;
+        break;
+      }
+    }
+    return r;
+  }
+  struct Flags {
+    int states = 0, nonconforming = 0, diverged = 0, reinitialized = 0, after_gap = 0, bridging = 0, unlocked = 0;
+    double max_nis = 0, max_nis_window = 0;
+  };
+  /// Flags of the states whose joint_seq is in [from, to] (bridged ones by their time).
+  Flags flags_between(std::uint64_t from, std::uint64_t to) {
+    Flags f;
+    for (const auto& s : observer_->states("synth01")) {
+      if (s.joint_seq() < from || s.joint_seq() > to) continue;
+      ++f.states;
+      f.nonconforming += s.locked() && !s.conforming() ? 1 : 0;
+      f.diverged += s.diverged() ? 1 : 0;
+      f.reinitialized += s.reinitialized() ? 1 : 0;
+      f.after_gap += s.after_gap() ? 1 : 0;
+      f.bridging += s.bridging_gap() ? 1 : 0;
+      f.unlocked += s.locked() ? 0 : 1;
+      f.max_nis = std::max(f.max_nis, s.nis());
+      f.max_nis_window = std::max(f.max_nis_window, s.nis_window_per_dof());
+    }
+    return f;
+  }
+  void report(const std::string& name, const Recovery& r, const Flags& f) {
+    std::printf(
+        "FAULT %-18s recovery %.2f s = %.2f strides (%d states after) | states %d: nonconforming %d, diverged %d, "
+        "reinitialized %d, after_gap %d, bridging %d, unlocked %d, max nis %.0f, max nis/dof %.1f\n",
+        name.c_str(), r.seconds, r.strides, r.states_after, f.states, f.nonconforming, f.diverged, f.reinitialized,
+        f.after_gap, f.bridging, f.unlocked, f.max_nis, f.max_nis_window);
+    RecordProperty(name + "_recovery_s", std::to_string(r.seconds));
+    RecordProperty(name + "_recovery_strides", std::to_string(r.strides));
+    EXPECT_LT(r.strides, 2.0) << name << ": re-lock within two strides after the fault ended";
+  }
+  /// Phase error before the fault (sanity: it was tracking).
+  void expect_tracking_before(std::uint64_t fault_seq) {
+    int ok = 0;
+    for (const auto& s : observer_->states("synth01")) {
+      if (s.bridging_gap() || !s.locked() || s.joint_seq() + 100 < fault_seq || s.joint_seq() >= fault_seq) continue;
+      const auto truth = injector_->truth_at(s.stamp_ns());
+      ok += std::abs(wrap(s.s_l() - truth.s_l)) < kPhaseTol ? 1 : 0;
+    }
+    EXPECT_GE(ok, 80) << "tracking in the second before the fault";
+  }
+
+  std::unique_ptr<Launcher> launch_;
+  std::unique_ptr<Observer> observer_;
+  std::unique_ptr<Process> estimator_;
+  std::unique_ptr<JointInjector> injector_;
+};
+
+TEST_F(SensorFaults, AFrozenJointIsFlaggedAndTrackingRecovers) {
+  start(210);
+  injector_->publish_good(300);
+  const std::uint64_t fault_seq = injector_->last().seq() + 1;
+  const int knee = 1;  // knee_l
+  double held = 0;
+  bool first = true;
+  publish_faulty(200, [&](msg::JointState& s) {  // 2 s: the encoder reports one value
+    if (first) held = s.angle_rad()[knee];
+    first = false;
+    s.angle_rad()[knee] = held;
+    s.velocity_rad_s()[knee] = 0.0;
+    return true;
+  });
+  const std::uint64_t good_seq = injector_->last().seq() + 1;
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(fault_seq);
+  const Flags f = flags_between(fault_seq, good_seq + 220);
+  EXPECT_GT(f.nonconforming + f.diverged + f.unlocked, 0) << "a frozen joint must show in the flags";
+  report("frozen_joint", recovery_after(good_seq), f);
+}
+
+TEST_F(SensorFaults, VelocitySpikesAreFlaggedWithoutLosingTheLock) {
+  start(211);
+  injector_->publish_good(300);
+  const std::uint64_t fault_seq = injector_->last().seq() + 1;
+  int n = 0;
+  publish_faulty(150, [&](msg::JointState& s) {  // a 30 rad/s glitch every 0.3 s
+    if (n++ % 30 == 0) s.velocity_rad_s()[5] += 30.0;
+    return true;
+  });
+  const std::uint64_t good_seq = injector_->last().seq() + 1;
+  injector_->publish_good(250);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 200) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(fault_seq);
+  const Flags f = flags_between(fault_seq, good_seq);
+  EXPECT_GT(f.max_nis, 100.0) << "a spike's innovation is far outside the model";
+  EXPECT_EQ(observer_->status("estimator")->rejected(), 0u) << "finite spikes are not refused, they are flagged";
+  report("spikes", recovery_after(good_seq), f);
+}
+
+TEST_F(SensorFaults, DelayedSamplesAreBridgedThenUsed) {
+  start(212);
+  injector_->publish_good(300);
+  const std::uint64_t fault_seq = injector_->last().seq() + 1;
+  std::vector<msg::JointState> held;
+  publish_faulty(30, [&](msg::JointState& s) {  // 300 ms late, then all at once, in order
+    held.push_back(s);
+    return false;
+  });
+  for (const auto& s : held) injector_->publish(s);
+  const std::uint64_t good_seq = injector_->last().seq() + 1;
+  injector_->publish_good(250);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 200) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(fault_seq);
+  ASSERT_TRUE(observer_->wait_status("estimator", "main", [](const auto& s) { return s.published() > 500; }, 3s));
+  auto st = observer_->status("estimator");
+  // The 30 late samples arrive in a burst. joint_state is a sensor stream (best effort, the
+  // reader keeps the newest sample only: fresher data wins), so part of a burst can be
+  // overwritten before the estimator takes it; what is lost shows as a gap with its count.
+  EXPECT_LT(st->missing(), 30u) << "late but in order: used, as far as the sensor stream delivered them";
+  EXPECT_EQ(st->rejected(), 0u) << "late but in order: not refused";
+  int used_late = 0, stamp_regressions = 0;
+  std::int64_t last_stamp = INT64_MIN;
+  for (const auto& s : observer_->states("synth01")) {
+    used_late += !s.bridging_gap() && s.joint_seq() >= fault_seq && s.joint_seq() < good_seq ? 1 : 0;
+    if (s.stamp_ns() < last_stamp) ++stamp_regressions;
+    last_stamp = std::max(last_stamp, s.stamp_ns());
+  }
+  std::printf("delayed: %d of 30 late samples estimated, gaps %llu, missing %llu, dropped %llu; %d states with a stamp "
+              "older than an earlier state's (late measured states after predicted ones)\n",
+              used_late, static_cast<unsigned long long>(st->gaps()), static_cast<unsigned long long>(st->missing()),
+              static_cast<unsigned long long>(st->dropped()), stamp_regressions);
+  EXPECT_GT(used_late, 0);
+  const Flags f = flags_between(fault_seq - 1, good_seq);
+  EXPECT_GT(f.bridging, 0) << "while nothing arrives the last estimate is predicted forward, flagged";
+  report("delayed_300ms", recovery_after(good_seq), f);
+}
+
+TEST_F(SensorFaults, AOneSecondDropoutIsCountedAndRelocks) {
+  start(213);
+  injector_->publish_good(300);
+  const std::uint64_t fault_seq = injector_->last().seq() + 1;
+  publish_faulty(100, [](msg::JointState&) { return false; });
+  const std::uint64_t good_seq = injector_->last().seq() + 1;
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(fault_seq);
+  ASSERT_TRUE(observer_->wait_status("estimator", "main", [](const auto& s) { return s.gaps() >= 1; }, 3s));
+  EXPECT_EQ(observer_->status("estimator")->missing(), 100u);
+  const Flags f = flags_between(fault_seq - 1, good_seq + 100);
+  EXPECT_GT(f.after_gap, 0);
+  EXPECT_GT(f.reinitialized, 0) << "1 s is above gap_reset_s (0.75 s)";
+  report("dropout_1s", recovery_after(good_seq), f);
+}
+
+TEST_F(SensorFaults, ASuddenSpeedChangeIsFollowed) {
+  // 1.25x walking speed within 0.3 s: v +12 %, the fastest that stays inside the speeds the
+  // system model was trained on (synthetic subjects at their preferred speed +-5 %).
+  SynthConfig w = default_walk();
+  w.speed_step_at_s = 4.0;  // walk time; the injector starts at 0
+  w.speed_step_ratio = 1.25;
+  w.speed_step_ramp_s = 0.3;
+  start(214, w);
+  injector_->publish_good(400);  // the change happens at 4.0-4.3 s walk time
+  const std::uint64_t good_seq = 431;  // seq = tick + 1; first sample after the ramp
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(400);
+  const Flags f = flags_between(400, good_seq + 200);
+  EXPECT_GT(f.max_nis_window, 1.5) << "the change shows in the conformance statistic";
+  report("speed_x1.25", recovery_after(good_seq), f);
+}
+
+// 1.5x (v +22 %) leaves the model's training range. Measured: the estimate stays locked and
+// bounded, the windowed NIS per dof stays at ~15-30 (the model does not fit this gait: the
+// conformance statistic says so), and v wobbles 1-10 % around the truth within each stride,
+// so the 3 % criterion is not met for half a stride in a row (docs/reliability.md). Checked
+// here: locked, finite and bounded, the mismatch flagged by the NIS, median |v error| < 5 %.
+TEST_F(SensorFaults, ASpeedChangeBeyondTheModelsRangeIsFlaggedByTheConformanceStatistic) {
+  SynthConfig w = default_walk();
+  w.speed_step_at_s = 4.0;
+  w.speed_step_ratio = 1.5;
+  w.speed_step_ramp_s = 0.3;
+  start(217, w);
+  injector_->publish_good(700);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(650) > 0; }, 5s));
+  expect_finite_and_bounded();
+  std::vector<double> v_err, nisw;
+  int unlocked = 0;
+  for (const auto& s : observer_->states("synth01")) {
+    if (s.bridging_gap() || s.joint_seq() < 531) continue;  // from 1 s after the ramp
+    const auto truth = injector_->truth_at(s.stamp_ns());
+    v_err.push_back(std::abs(s.v_hz() / truth.v_hz - 1.0));
+    nisw.push_back(s.nis_window_per_dof());
+    unlocked += s.locked() ? 0 : 1;
+  }
+  ASSERT_GT(v_err.size(), 100u);
+  std::sort(v_err.begin(), v_err.end());
+  std::sort(nisw.begin(), nisw.end());
+  const double v_med = v_err[v_err.size() / 2], v_p90 = v_err[v_err.size() * 9 / 10], nis_med = nisw[nisw.size() / 2];
+  const Recovery r = recovery_after(431);
+  std::printf("FAULT speed_x1.5 (beyond the model): recovery %.2f s = %.2f strides; from 1 s after the change: "
+              "|v error| median %.3f, p90 %.3f; NIS/dof median %.1f; unlocked %d\n",
+              r.seconds, r.strides, v_med, v_p90, nis_med, unlocked);
+  RecordProperty("v_err_median", std::to_string(v_med));
+  RecordProperty("recovery_strides", std::to_string(r.strides));
+  EXPECT_EQ(unlocked, 0);
+  EXPECT_GT(nis_med, 5.0) << "the model mismatch must show in the conformance statistic";
+  EXPECT_LT(v_med, 0.05);
+}
+
+TEST_F(SensorFaults, AStopAndRestartOfWalkingIsDetectedAndRelocks) {
+  SynthConfig w = default_walk();
+  w.stop_at_s = 3.5;
+  w.stop_duration_s = 2.0;
+  w.stop_ramp_s = 0.5;
+  start(215, w);
+  injector_->publish_good(650);  // stop 3.5-4.0 decelerate, 4.0-6.0 stand, 6.0-6.5 restart
+  const std::uint64_t good_seq = 651;
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(350);
+  const Flags f = flags_between(400, 600);  // standing still
+  EXPECT_GT(f.unlocked, 0) << "standing still must not be reported as tracked walking";
+  report("stop_restart", recovery_after(good_seq), f);
+}
+
+TEST_F(SensorFaults, SwappedLegsAreFlaggedAndTrackingRecoversWhenFixed) {
+  start(216);
+  injector_->publish_good(300);
+  const std::uint64_t fault_seq = injector_->last().seq() + 1;
+  publish_faulty(300, [](msg::JointState& s) {  // 3 s with left and right exchanged
+    for (int c = 0; c < 3; ++c) {
+      std::swap(s.angle_rad()[c], s.angle_rad()[c + 3]);
+      std::swap(s.velocity_rad_s()[c], s.velocity_rad_s()[c + 3]);
+      std::swap(s.angle_valid()[c], s.angle_valid()[c + 3]);
+      std::swap(s.velocity_valid()[c], s.velocity_valid()[c + 3]);
+    }
+    return true;
+  });
+  const std::uint64_t good_seq = injector_->last().seq() + 1;
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(fault_seq);
+  const Flags f = flags_between(fault_seq, fault_seq + 150);
+  EXPECT_GT(f.nonconforming + f.diverged, 0) << "a swap is a phase jump of half a cycle: flagged";
+  report("legs_swapped", recovery_after(good_seq), f);
+}
+
+}  // namespace
+}  // namespace gaitcast::system_test
