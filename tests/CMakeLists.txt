@@ -19,6 +19,7 @@ if(GAITCAST_BUILD_DDS)
   add_subdirectory(integration)
   add_subdirectory(system)
   add_subdirectory(deploy)
+  add_subdirectory(reliability)
   # docs/config-reference.md is generated from the services' --help: fail when it is stale.
   add_test(NAME docs_config_reference
            COMMAND sh -c "'${CMAKE_SOURCE_DIR}/deploy/gen-config-reference' '${CMAKE_BINARY_DIR}/bin' \"$0\" && diff -u '${CMAKE_SOURCE_DIR}/docs/config-reference.md' \"$0\" || { echo 'docs/config-reference.md is stale: run deploy/gen-config-reference'; exit 1; }"

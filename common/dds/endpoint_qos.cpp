@@ -95,6 +95,13 @@ fdds::DataWriterQos code_writer_qos(StreamKind kind) {
   qos.data_sharing().off();
   // Default is 3 s: a lost reliable sample would be repaired only that late.
   qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+  // No writer-side content filtering: readers of a ContentFilteredTopic (the horizon clients'
+  // reply readers, estimator shards) filter on receipt instead. Fast DDS 2.9's writer-side
+  // filtering crashed the prediction service (SIGSEGV in ContentFilterInfo::cdr_serialize from
+  // DataWriter::write, as in eProsima/Fast-DDS#4878) when 10 clients' filtered reply readers
+  // went away during replies, and with 10 such readers every reply took ~100 ms (one
+  // heartbeat period) instead of ~1 ms (tests/reliability/soak.py, docs/reliability.md).
+  qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
   keyed_limits(kind, k.writer_depth, qos);
   return qos;
 }

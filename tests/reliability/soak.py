@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Bounded soak of the three gaitcast services (issue 7 item 4; docs/reliability.md "Soak").
+
+Starts gaitcast-prediction, gaitcast-estimator and gaitcast-encoder-bridge (--subjects
+synthetic subjects at --rate Hz) plus gaitcast-soak-client (--clients horizon clients at
+--client-rate Hz each, and loss accounting on gait_state / gait_events) on a private DDS
+domain with the loopback-only QoS built in code (every environment variable that could select
+a networked profile is removed). While it runs, samples the RSS of each service every
+--rss-period seconds. At the end: prints a markdown report and a JSON line, and fails (exit 1)
+unless
+  - every service is still running and exits 0 on SIGTERM,
+  - no step was missed (no state later than one period after its JointState, none missing),
+  - no sample was lost on the reliable topics (gait_state and gait_events seq numbers, and no
+    horizon request went unanswered within --timeout-ms),
+  - memory is flat: RSS at the end minus RSS after the warm-up <= max(--rss-slack-mib,
+    --rss-slack-pct of the start) for each service.
+
+  tests/reliability/soak.py --build build --duration 120           # CI (about 2.3 minutes)
+  tests/reliability/soak.py --build build --duration 3600          # by hand
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+UNSAFE_ENV = ("GAITCAST_DDS_PROFILE", "GAITCAST_DDS_DOMAIN", "GAITCAST_DDS_TRANSPORTS",
+              "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER")
+
+
+def env():
+    e = dict(os.environ)
+    for k in UNSAFE_ENV:
+        e.pop(k, None)
+    return e
+
+
+def rss_kib(pid):
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        return None
+    return None
+
+
+def make_model(bin_dir, work):
+    data = os.path.join(work, "synth")
+    model = os.path.join(work, "model.json")
+    subprocess.run([f"{bin_dir}/gaitcast", "synth", "--subjects", "8", "--duration", "60", "--seed", "3",
+                    "--out", data], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
+    subprocess.run([f"{bin_dir}/gaitcast", "train", "--data", data, "--out", model], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
+    return model
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", default="build")
+    p.add_argument("--model", help="model file (default: train one on synthetic subjects)")
+    p.add_argument("--domain", type=int, default=231, help="DDS domain id (231-232: the soak's, system_support.hpp)")
+    p.add_argument("--duration", type=float, default=120.0, help="measured seconds")
+    p.add_argument("--warmup", type=float, default=8.0, help="seconds before counting and the first RSS")
+    p.add_argument("--subjects", type=int, default=50)
+    p.add_argument("--rate", type=int, default=100, help="bridge rate per subject, Hz")
+    p.add_argument("--clients", type=int, default=10)
+    p.add_argument("--client-rate", type=float, default=100.0, help="horizon requests per second per client")
+    p.add_argument("--timeout-ms", type=int, default=200)
+    p.add_argument("--transports", default="udp", choices=["udp", "udp+shm"])
+    p.add_argument("--workers", type=int, default=0, help="estimator.workers (0 = cores)")
+    p.add_argument("--rss-period", type=float, default=5.0)
+    p.add_argument("--rss-slack-mib", type=float, default=4.0)
+    p.add_argument("--rss-slack-pct", type=float, default=5.0)
+    args = p.parse_args()
+
+    b = os.path.abspath(args.build) + "/bin"
+    work = tempfile.mkdtemp(prefix="gaitcast-soak-")
+    model = args.model or make_model(b, work)
+    common = ["--domain", str(args.domain), "--set", f"dds.transports={args.transports}", "--log-level", "warn"]
+    logs, procs = {}, {}
+
+    def start(name, cmd):
+        logs[name] = open(os.path.join(work, f"{name}.log"), "w")
+        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
+
+    total = args.warmup + args.duration
+    start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
+    start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(args.workers)] + common)
+    time.sleep(1.0)
+    start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(args.subjects), "--rate", str(args.rate),
+                     "--duration", str(total + 15), "--set", "bridge.wait_for_readers=1"] + common)
+    client = subprocess.Popen([f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
+                               str(args.warmup), "--duration", str(args.duration), "--clients", str(args.clients),
+                               "--rate", str(args.client_rate), "--subjects", str(args.subjects),
+                               "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,
+                               "--period-ms", str(1000.0 / args.rate * (args.rate // 100 or 1))],
+                              stdout=subprocess.PIPE, stderr=open(os.path.join(work, "client.log"), "w"), env=env())
+    t0 = time.monotonic()
+    rss = {n: [] for n in procs}  # (seconds since start, KiB)
+    next_sample = args.warmup
+    while client.poll() is None:
+        now = time.monotonic() - t0
+        if now >= next_sample:
+            for n, proc in procs.items():
+                r = rss_kib(proc.pid)
+                if r is not None:
+                    rss[n].append((round(now, 1), r))
+            next_sample += args.rss_period
+        time.sleep(0.2)
+    out = client.stdout.read()
+    for n, proc in procs.items():  # one last sample at the end of the measured time
+        r = rss_kib(proc.pid)
+        if r is not None:
+            rss[n].append((round(time.monotonic() - t0, 1), r))
+    running = {n: proc.poll() is None for n, proc in procs.items()}
+    exits = {}
+    for n in ("bridge", "estimator", "prediction"):
+        procs[n].terminate()
+        try:
+            exits[n] = procs[n].wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            procs[n].kill()
+            exits[n] = "killed"
+    for f in logs.values():
+        f.close()
+    try:
+        r = json.loads(out)
+    except json.JSONDecodeError:
+        print(f"soak client failed (exit {client.returncode}); logs in {work}")
+        return 1
+
+    failures = []
+    for n, ok in running.items():
+        if not ok:
+            failures.append(f"{n} was not running at the end")
+    for n, c in exits.items():
+        if c != 0:
+            failures.append(f"{n} exit {c}")
+    if r["missed_steps"]:
+        failures.append(f"missed steps {r['missed_steps']} ({r['late_steps']} late + {r['never_estimated']} never)")
+    if r["states_lost"] or r["events_lost"]:
+        failures.append(f"lost on reliable topics: {r['states_lost']} gait_state, {r['events_lost']} gait_events")
+    if r["request_timeouts"] or r["send_failed"]:
+        failures.append(f"horizon requests unanswered: {r['request_timeouts']} timeouts, {r['send_failed']} send failures")
+    if r["subjects_seen"] < args.subjects:
+        failures.append(f"only {r['subjects_seen']} of {args.subjects} subjects seen")
+    rows = []
+    for n in ("bridge", "estimator", "prediction"):
+        samples = rss[n]
+        if len(samples) < 2:
+            failures.append(f"no RSS samples of {n}")
+            continue
+        start_kib, end_kib = samples[0][1], samples[-1][1]
+        peak = max(s[1] for s in samples)
+        limit = max(args.rss_slack_mib * 1024, args.rss_slack_pct / 100 * start_kib)
+        grew = end_kib - start_kib
+        if grew > limit:
+            failures.append(f"{n} RSS grew {grew / 1024:.1f} MiB (limit {limit / 1024:.1f} MiB)")
+        rows.append((n, start_kib, end_kib, peak, grew, samples[0][0], samples[-1][0]))
+
+    print(f"# gaitcast soak: {args.subjects} subjects at {args.rate} Hz, {args.clients} clients at "
+          f"{args.client_rate:g} Hz, {args.duration:g} s measured after {args.warmup:g} s ({args.transports}, "
+          f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
+    print("command: " + " ".join(sys.argv) + "\n")
+    print("| service | RSS start MiB (t s) | RSS end MiB (t s) | peak MiB | end - start MiB |")
+    print("|---|---|---|---|---|")
+    for n, s, e, pk, g, ts, te in rows:
+        print(f"| {n} | {s / 1024:.1f} ({ts:g}) | {e / 1024:.1f} ({te:g}) | {pk / 1024:.1f} | {g / 1024:+.2f} |")
+    est = r["status"].get("estimator/main", {})
+    print()
+    print(f"- steps: {r['states_received'] - r['bridged_states']} states received, missed {r['missed_steps']} "
+          f"({r['late_steps']} later than one period, {r['never_estimated']} never estimated), "
+          f"{r['unlocked_states']} unlocked, {r['bridged_states']} bridged")
+    print(f"- reliable topics: gait_state {r['states_received']} received / {r['states_lost']} lost, gait_events "
+          f"{r['events_received']} received / {r['events_lost']} lost, {r['duplicate_or_old']} duplicate or old")
+    print(f"- horizon requests: {r['requests_sent']} sent ({r['request_rate_hz']:.0f}/s), {r['replies_ok']} ok, "
+          f"{r['replies_stale']} stale, {r['replies_other']} other, {r['request_timeouts']} timeouts; round trip "
+          f"p50 {r['rtt_p50_us'] / 1000:.2f} ms, p99 {r['rtt_p99_us'] / 1000:.2f} ms, max {r['rtt_max_us'] / 1000:.2f} ms; "
+          f"{r['client_behind_rate']} requests started late")
+    print(f"- estimator status: received {est.get('received')}, rejected {est.get('rejected')}, dropped "
+          f"{est.get('dropped')}, gaps {est.get('gaps')}, overruns {est.get('overruns')}, {est.get('detail')}")
+    print(f"- exits: {exits}")
+    print()
+    summary = {"result": "FAIL" if failures else "PASS", "failures": failures, "client": r,
+               "rss_kib": {n: rss[n] for n in rss}, "exits": exits}
+    print("SOAK_JSON " + json.dumps(summary))
+    if failures:
+        print("FAIL: " + "; ".join(failures))
+        return 1
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,271 @@
+// gaitcast-soak-client: the client side of the soak (tests/reliability/soak.py; issue 7 item 4).
+// On a loopback-only participant per client (the QoS built in code), for --warmup + --duration
+// seconds:
+//  - --clients requesters, each asking horizons at --rate Hz (subjects round robin), each on
+//    its own participant and thread: replies OK / stale / other, timeouts (no reply within
+//    --timeout-ms: a lost request or reply on the reliable request/reply topics), round-trip
+//    p50/p99/max;
+//  - a gait_state and a gait_events reader: per subject, the seq numbers received (both
+//    topics are reliable: any gap is a lost sample), states later than one period after their
+//    JointState (missed steps, the capacity criterion of tests/bench/service_probe.cpp),
+//    JointStates without a state (joint_seq jumping), bridged / unlocked states;
+// and prints one JSON object. Counting starts after --warmup (start-up searches).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <gaitcastPubSubTypes.h>
+#include <nlohmann/json.hpp>
+
+#include "common/clock.hpp"
+#include "dds/reader.hpp"
+#include "dds/request_reply.hpp"
+#include "dds/topic_names.hpp"
+#include "runtime/fastdds_log.hpp"
+
+namespace gaitcast {
+namespace {
+
+using Requester = dds::Requester<msg::HorizonRequestPubSubType, msg::HorizonReplyPubSubType>;
+
+std::int64_t percentile(std::vector<std::int64_t> v, double q) {
+  if (v.empty()) return 0;
+  auto it = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), it, v.end());
+  return *it;
+}
+
+struct SeqTrack {
+  std::uint64_t received = 0, lost = 0, duplicate_or_old = 0, last = 0;
+  void add(std::uint64_t seq) {
+    ++received;
+    if (last != 0) {
+      if (seq > last + 1) lost += seq - last - 1;
+      if (seq <= last) ++duplicate_or_old;
+    }
+    last = std::max(last, seq);
+  }
+};
+
+struct SubjectStats {
+  SeqTrack states, events;
+  std::uint64_t late = 0, never = 0, bridged = 0, unlocked = 0, last_joint_seq = 0;
+};
+
+struct ClientStats {
+  std::uint64_t sent = 0, ok = 0, stale = 0, other = 0, timeouts = 0, send_failed = 0, behind = 0;
+  std::vector<std::int64_t> rtt;
+};
+
+dds::ParticipantPtr participant(int domain, const std::string& name, bool shm) {
+  dds::ParticipantConfig pc;  // no profile: the loopback-only QoS built in code
+  pc.domain_id = static_cast<std::uint32_t>(domain);
+  pc.name = name;
+  pc.loopback_transports = shm ? dds::LoopbackTransports::kUdpAndShm : dds::LoopbackTransports::kUdp;
+  return dds::Participant::create(pc);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Soak client: horizon queries at a fixed rate plus loss/miss accounting of gait_state/gait_events"};
+  int domain = 0, clients = 10, subjects = 1, timeout_ms = 200;
+  double duration = 60, warmup = 5, rate = 100, period_ms = 10;
+  std::string transports = "udp", prefix = "synth";
+  app.add_option("--domain", domain)->required();
+  app.add_option("--duration", duration, "Measured seconds (after the warm-up)");
+  app.add_option("--warmup", warmup, "Seconds before counting starts");
+  app.add_option("--clients", clients, "Horizon clients (one participant and thread each)")->check(CLI::Range(0, 64));
+  app.add_option("--rate", rate, "Requests per second per client")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--subjects", subjects, "Subjects <prefix>01.. to query, round robin")->check(CLI::Range(1, 999));
+  app.add_option("--prefix", prefix);
+  app.add_option("--timeout-ms", timeout_ms, "A reply later than this counts as a timeout");
+  app.add_option("--period-ms", period_ms, "A state later than this after its JointState is a missed step");
+  app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
+  CLI11_PARSE(app, argc, argv);
+  runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
+  const bool shm = transports == "udp+shm";
+  const auto period_ns = static_cast<std::int64_t>(period_ms * 1e6);
+
+  auto subject_name = [&](int i) {
+    char b[48];
+    std::snprintf(b, sizeof b, subjects >= 100 ? "%s%03d" : "%s%02d", prefix.c_str(), i + 1);
+    return std::string(b);
+  };
+
+  std::mutex mutex;
+  std::map<std::string, SubjectStats> per_subject;
+  std::map<std::string, nlohmann::json> statuses;
+  std::atomic<bool> measuring{false}, stop{false};
+  std::vector<ClientStats> client_stats(static_cast<std::size_t>(clients));
+  {
+    auto monitor = participant(domain, "gaitcast-soak-monitor", shm);
+    dds::Topic<msg::GaitStatePubSubType> st(monitor, dds::kGaitStateTopic);
+    dds::Topic<msg::GaitEventsPubSubType> ev(monitor, dds::kGaitEventsTopic);
+    dds::Topic<msg::ServiceStatusPubSubType> ss(monitor, dds::kServiceStatusTopic);
+    dds::Reader<msg::GaitStatePubSubType> states(st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      SubjectStats& sub = per_subject[s.subject_id().to_string()];
+      if (!measuring) {  // keep the seq so the first measured one is compared with it
+        sub.states.last = std::max(sub.states.last, s.seq());
+        if (!s.bridging_gap()) sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
+        return;
+      }
+      sub.states.add(s.seq());
+      if (s.bridging_gap()) {
+        ++sub.bridged;
+        return;
+      }
+      if (!s.locked()) ++sub.unlocked;
+      if (s.publish_mono_ns() - s.joint_publish_mono_ns() > period_ns) ++sub.late;
+      if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + 1) sub.never += s.joint_seq() - sub.last_joint_seq - 1;
+      sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
+    });
+    dds::Reader<msg::GaitEventsPubSubType> events(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      SubjectStats& sub = per_subject[e.subject_id().to_string()];
+      if (!measuring) {
+        sub.events.last = std::max(sub.events.last, e.seq());
+        return;
+      }
+      sub.events.add(e.seq());
+    });
+    dds::Reader<msg::ServiceStatusPubSubType> status(ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
+      nlohmann::json j;
+      j["received"] = s.received();
+      j["rejected"] = s.rejected();
+      for (const auto& r : s.rejected_by_reason()) j["rejected_by_reason"][r.reason().to_string()] = r.count();
+      j["dropped"] = s.dropped();
+      j["gaps"] = s.gaps();
+      j["missing"] = s.missing();
+      j["overruns"] = s.overruns();
+      j["published"] = s.published();
+      j["subjects"] = s.subjects();
+      j["detail"] = s.detail().to_string();
+      std::lock_guard<std::mutex> lock(mutex);
+      statuses[s.service().to_string() + "/" + s.instance().to_string()] = j;
+    });
+
+    std::vector<std::thread> threads;
+    for (int c = 0; c < clients; ++c) {
+      threads.emplace_back([&, c] {
+        ClientStats& cs = client_stats[static_cast<std::size_t>(c)];
+        auto p = participant(domain, "gaitcast-soak-client-" + std::to_string(c), shm);
+        dds::Topic<msg::HorizonRequestPubSubType> rq(p, dds::kHorizonRequestTopic);
+        dds::Topic<msg::HorizonReplyPubSubType> rp(p, dds::kHorizonReplyTopic);
+        Requester requester(rq, rp, "soak-" + std::to_string(c));
+        requester.wait_for_service(std::chrono::seconds(10));
+        msg::HorizonRequest request;
+        request.horizons_s({0.05, 0.1, 0.2});
+        request.signal_mask(15);
+        const auto step = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
+        auto next = std::chrono::steady_clock::now();
+        int k = c;  // clients start on different subjects
+        while (!stop) {
+          request.subject_id(subject_name(k++ % subjects));
+          request.request_mono_ns(svc::mono_ns());
+          const bool counted = measuring;
+          const auto ticket = requester.send(request);
+          std::optional<msg::HorizonReply> reply;
+          if (ticket) reply = requester.wait(*ticket, std::chrono::milliseconds(timeout_ms));
+          if (counted) {
+            ++cs.sent;
+            if (!ticket) {
+              ++cs.send_failed;
+            } else if (!reply) {
+              ++cs.timeouts;
+            } else {
+              cs.rtt.push_back(svc::mono_ns() - reply->request_mono_ns());
+              if (reply->status() == msg::REPLY_OK) {
+                ++cs.ok;
+              } else if (reply->status() == msg::REPLY_ESTIMATE_STALE) {
+                ++cs.stale;
+              } else {
+                ++cs.other;
+              }
+            }
+          }
+          next += step;
+          const auto now = std::chrono::steady_clock::now();
+          if (next < now) {  // this client fell behind its rate (slow replies): do not burst
+            if (counted) ++cs.behind;
+            next = now;
+          }
+          std::this_thread::sleep_until(next);
+        }
+      });
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
+    measuring = true;
+    std::this_thread::sleep_for(std::chrono::duration<double>(duration));
+    measuring = false;
+    stop = true;
+    for (auto& t : threads) t.join();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  runtime::shutdown_fastdds_log();
+
+  std::lock_guard<std::mutex> lock(mutex);
+  nlohmann::json out;
+  std::uint64_t late = 0, never = 0, st_rx = 0, st_lost = 0, ev_rx = 0, ev_lost = 0, bridged = 0, unlocked = 0, old = 0;
+  for (const auto& [id, s] : per_subject) {
+    late += s.late;
+    never += s.never;
+    st_rx += s.states.received;
+    st_lost += s.states.lost;
+    ev_rx += s.events.received;
+    ev_lost += s.events.lost;
+    old += s.states.duplicate_or_old + s.events.duplicate_or_old;
+    bridged += s.bridged;
+    unlocked += s.unlocked;
+  }
+  out["subjects_seen"] = per_subject.size();
+  out["states_received"] = st_rx;
+  out["states_lost"] = st_lost;
+  out["events_received"] = ev_rx;
+  out["events_lost"] = ev_lost;
+  out["duplicate_or_old"] = old;
+  out["late_steps"] = late;
+  out["never_estimated"] = never;
+  out["missed_steps"] = late + never;
+  out["bridged_states"] = bridged;
+  out["unlocked_states"] = unlocked;
+  std::uint64_t sent = 0, ok = 0, stale = 0, other = 0, timeouts = 0, failed = 0, behind = 0;
+  std::vector<std::int64_t> rtt;
+  for (const auto& c : client_stats) {
+    sent += c.sent;
+    ok += c.ok;
+    stale += c.stale;
+    other += c.other;
+    timeouts += c.timeouts;
+    failed += c.send_failed;
+    behind += c.behind;
+    rtt.insert(rtt.end(), c.rtt.begin(), c.rtt.end());
+  }
+  out["clients"] = clients;
+  out["requests_sent"] = sent;
+  out["replies_ok"] = ok;
+  out["replies_stale"] = stale;
+  out["replies_other"] = other;
+  out["request_timeouts"] = timeouts;
+  out["send_failed"] = failed;
+  out["client_behind_rate"] = behind;
+  out["request_rate_hz"] = duration > 0 ? static_cast<double>(sent) / duration : 0.0;
+  out["rtt_p50_us"] = static_cast<double>(percentile(rtt, 0.5)) * 1e-3;
+  out["rtt_p99_us"] = static_cast<double>(percentile(rtt, 0.99)) * 1e-3;
+  out["rtt_max_us"] = rtt.empty() ? 0.0 : static_cast<double>(*std::max_element(rtt.begin(), rtt.end())) * 1e-3;
+  out["status"] = statuses;
+  std::printf("%s\n", out.dump(1).c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace gaitcast
+
+int main(int argc, char** argv) { return gaitcast::run(argc, argv); }
