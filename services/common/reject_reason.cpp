@@ -18,6 +18,7 @@ const char* to_string(Reason reason) {
     case Reason::kBadRequest: return "bad_request";
     case Reason::kResourceLimit: return "resource_limit";
     case Reason::kImplausible: return "implausible";
+    case Reason::kFrozenChannel: return "frozen_channel";
     case Reason::kCount: break;
   }
   return "unknown";

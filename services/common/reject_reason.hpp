@@ -26,6 +26,10 @@ enum class Reason : std::uint8_t {
   kBadRequest,      ///< a horizon request that cannot be answered (see its reply's detail)
   kResourceLimit,   ///< refused by the DDS reader's resource limits (QoS max_instances etc.)
   kImplausible,     ///< finite but outside any physical range (stride frequency, stamp, state size)
+  /// A JointState channel whose angle stayed bit-identical for estimator.frozen_after_s while
+  /// another channel moved (a stuck encoder): counted once per episode; the sample is used
+  /// without that channel (velocity and angle masked) until its angle changes again.
+  kFrozenChannel,
   kCount
 };
 

@@ -29,6 +29,7 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   shared_.period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
   shared_.bridge_max_ns = static_cast<std::int64_t>(config_.bridge_max_s * 1e9);
   shared_.gap_after_ns = static_cast<std::int64_t>(config_.gap_after_s * 1e9);
+  shared_.frozen_after_ns = static_cast<std::int64_t>(config_.frozen_after_s * 1e9);
   shared_.inbox_depth = static_cast<std::size_t>(config_.inbox_depth);
   ctx_.log->info("model {} ({}): m = {}, K = {}", config_.model, model_.id, model_.model->modes(),
                  model_.model->harmonics());

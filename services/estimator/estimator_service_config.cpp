@@ -16,6 +16,8 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_int("estimator.inbox_depth", &c.inbox_depth, 1, 1024, "samples", "Queued samples per subject before the oldest is dropped");
   s.add_double("estimator.bridge_max_s", &c.bridge_max_s, 0.0, 10.0, "s",
                "Bridge sensor gaps by prediction for at most this long after the last locked estimate (0 = never)");
+  s.add_double("estimator.frozen_after_s", &c.frozen_after_s, 0.0, 10.0, "s",
+               "Mask a channel whose angle stays bit-identical this long while others move (stuck encoder); 0 = off");
   s.add_double("estimator.gap_after_s", &c.gap_after_s, 0.001, 1.0, "s",
                "A subject silent this long gets predicted states (bridging_gap) every period");
   s.add_double("estimator.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s", "Forget a subject after this long without samples");

@@ -24,6 +24,9 @@ struct EstimatorServiceConfig {
   /// Bridge a sensor gap by prediction for at most this long after the last locked
   /// estimate, s (0 = never bridge). 0..10.
   double bridge_max_s = 1.0;
+  /// A channel whose angle is bit-identical this long while another channel moves is masked
+  /// as frozen (a stuck encoder) until it changes; 0 = off. Default 0.15 s (docs/reliability.md).
+  double frozen_after_s = 0.15;
   /// A subject silent this long gets predicted states (bridging_gap) every period, s. Above
   /// the input's jitter (on a loaded, non-real-time host 10-20 ms), below what a controller
   /// tolerates. 0.001..1.

@@ -1,6 +1,7 @@
 #include "estimator/subject_slot.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "common/clock.hpp"
 #include "gait/arrival_cost.hpp"
@@ -106,6 +107,7 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
   have_last_ = true;
   last_seq_ = seq;
   last_stamp_ns_ = stamp;
+  if (shared_.frozen_after_ns > 0) mask_frozen_channels(stamp);
   last_wall_ns_ = js.wall_stamp_ns();
   last_joint_publish_ns_ = js.publish_mono_ns();
   last_receipt_.store(receipt_ns, std::memory_order_relaxed);
@@ -174,6 +176,44 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
   }
   bridging_ = false;
   publish(est, input_.angle_rad, input_.angle_valid, meta, receipt_ns);
+}
+
+void SubjectSlot::mask_frozen_channels(std::int64_t stamp_ns) {
+  // A stuck encoder repeats one reading: the bridge differentiates it to ~0 velocity, which the
+  // estimator cannot tell from a real joint at rest, and it diverged and re-initialized over and
+  // over (7 times in 2 s with a frozen knee, tests/system/test_sensor_faults.cpp), tracking
+  // badly until the joint moved again. Real readings carry noise: a walking joint never repeats
+  // its angle bit for bit for 0.15 s while the others move. Masked, the estimator keeps
+  // tracking on the other channels. All channels still (standing) is not a fault.
+  bool moved[kChannels] = {};  // this channel's angle changed in this sample
+  bool any_moved = false;
+  for (int c = 0; c < kChannels; ++c) {
+    const bool valid = (input_.angle_valid >> c) & 1u;
+    const double a = input_.angle_rad(c);
+    if (!valid || a != still_angle_[static_cast<std::size_t>(c)]) {
+      still_angle_[static_cast<std::size_t>(c)] = valid ? a : std::numeric_limits<double>::quiet_NaN();
+      still_since_ns_[static_cast<std::size_t>(c)] = stamp_ns;
+      frozen_[static_cast<std::size_t>(c)] = false;
+      if (valid) {
+        any_moved = true;
+        moved[c] = true;
+      }
+    }
+  }
+  for (int c = 0; c < kChannels; ++c) {
+    const auto k = static_cast<std::size_t>(c);
+    if (moved[c] || !((input_.angle_valid >> c) & 1u)) continue;
+    // This channel is still; any_moved means another one moved in this sample.
+    if (!frozen_[k] && any_moved && stamp_ns - still_since_ns_[k] >= shared_.frozen_after_ns) {
+      frozen_[k] = true;
+      reject(svc::Reason::kFrozenChannel);
+    }
+    if (frozen_[k]) {
+      const auto bit = static_cast<std::uint8_t>(1u << c);
+      input_.velocity.valid = static_cast<std::uint8_t>(input_.velocity.valid & ~bit);
+      input_.angle_valid = static_cast<std::uint8_t>(input_.angle_valid & ~bit);
+    }
+  }
 }
 
 void SubjectSlot::on_tick(std::int64_t now_ns) {

@@ -10,11 +10,13 @@
 /// samples are processed in arrival order by a single thread, and the estimator needs no lock.
 ///
 /// Per sample: seq/time checks (duplicate, out_of_order, time_backwards, gaps), from_msg
-/// checks (non_finite, no_valid_channel), decimation to the estimator rate, one MHE step,
+/// checks (non_finite, no_valid_channel), stuck channels masked (frozen_channel), decimation to
+/// the estimator rate, one MHE step,
 /// one GaitState. Gap bridging: while no sample arrives (ticks) and while the estimator
 /// re-initializes after a gap, the last locked estimate is predicted forward (state, grown
 /// covariance and angles) and published with bridging_gap, for at most bridge_max_s.
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -42,6 +44,7 @@ struct SharedContext {
   std::int64_t period_ns = 10'000'000;   ///< estimator period (1 / rate_hz)
   std::int64_t bridge_max_ns = 0;
   std::int64_t gap_after_ns = 25'000'000;  ///< silence before bridging ticks publish
+  std::int64_t frozen_after_ns = 150'000'000;  ///< stuck-channel detection (0 = off)
   std::size_t inbox_depth = 16;
   /// Writes a GaitState (thread-safe); false when the write failed.
   std::function<bool(const msg::GaitState&)> publish;
@@ -79,6 +82,8 @@ class SubjectSlot {
   void on_sample(const msg::JointState& js, std::int64_t receipt_ns);
   void on_tick(std::int64_t now_ns);
   void reject(svc::Reason r) { shared_.reasons.add(r); }
+  /// Masks channels whose angle is stuck while others move (see Reason::kFrozenChannel).
+  void mask_frozen_channels(std::int64_t stamp_ns);
   /// Publishes out_ filled from `est`; latency/overrun accounting when receipt_ns > 0.
   void publish(const GaitEstimate& est, const Vector6& angle, std::uint8_t angle_valid,
                const svc::StateMeta& meta, std::int64_t receipt_ns);
@@ -102,6 +107,10 @@ class SubjectSlot {
   std::int64_t origin_ns_ = 0;
   bool have_origin_ = false;
   std::int64_t next_due_ns_ = 0;
+  // Stuck-channel detection: last angle per channel, since when it has not changed, masked now.
+  std::array<double, kChannels> still_angle_{};
+  std::array<std::int64_t, kChannels> still_since_ns_{};
+  std::array<bool, kChannels> frozen_{};
   bool have_due_ = false;
   std::uint64_t state_seq_ = 0;
   std::int64_t last_published_stamp_ns_ = INT64_MIN;

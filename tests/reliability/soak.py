@@ -62,6 +62,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--build", default="build")
     p.add_argument("--model", help="model file (default: train one on synthetic subjects)")
+    p.add_argument("--client", help="gaitcast-soak-client to use (default: the one in --build)")
     p.add_argument("--domain", type=int, default=231, help="DDS domain id (231-232: the soak's, system_support.hpp)")
     p.add_argument("--duration", type=float, default=120.0, help="measured seconds")
     p.add_argument("--warmup", type=float, default=8.0, help="seconds before counting and the first RSS")
@@ -72,6 +73,8 @@ def main():
     p.add_argument("--timeout-ms", type=int, default=200)
     p.add_argument("--transports", default="udp", choices=["udp", "udp+shm"])
     p.add_argument("--workers", type=int, default=0, help="estimator.workers (0 = cores)")
+    p.add_argument("--set", action="append", default=[], metavar="SERVICE:KEY=VALUE",
+                   help="extra --set for one service (prediction, estimator, bridge), repeatable")
     p.add_argument("--rss-period", type=float, default=5.0)
     p.add_argument("--rss-slack-mib", type=float, default=4.0)
     p.add_argument("--rss-slack-pct", type=float, default=5.0)
@@ -88,12 +91,19 @@ def main():
         procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
 
     total = args.warmup + args.duration
-    start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
-    start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(args.workers)] + common)
+    extra = {"prediction": [], "estimator": [], "bridge": []}
+    for item in args.set:
+        service, _, assignment = item.partition(":")
+        if service not in extra or "=" not in assignment:
+            p.error(f"--set {item}: expected SERVICE:KEY=VALUE with SERVICE one of {', '.join(extra)}")
+        extra[service] += ["--set", assignment]
+    start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common + extra["prediction"])
+    start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(args.workers)] + common +
+          extra["estimator"])
     time.sleep(1.0)
     start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(args.subjects), "--rate", str(args.rate),
-                     "--duration", str(total + 15), "--set", "bridge.wait_for_readers=1"] + common)
-    client = subprocess.Popen([f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
+                     "--duration", str(total + 15), "--set", "bridge.wait_for_readers=1"] + common + extra["bridge"])
+    client = subprocess.Popen([args.client or f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
                                str(args.warmup), "--duration", str(args.duration), "--clients", str(args.clients),
                                "--rate", str(args.client_rate), "--subjects", str(args.subjects),
                                "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,

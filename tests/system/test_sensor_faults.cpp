@@ -179,14 +179,14 @@ class SensorFaults : public ::testing::Test {
   std::unique_ptr<JointInjector> injector_;
 };
 
-TEST_F(SensorFaults, AFrozenJointIsFlaggedAndTrackingRecovers) {
+TEST_F(SensorFaults, AFrozenJointIsMaskedCountedAndTrackingContinues) {
   start(210);
   injector_->publish_good(300);
   const std::uint64_t fault_seq = injector_->last().seq() + 1;
   const int knee = 1;  // knee_l
   double held = 0;
   bool first = true;
-  publish_faulty(200, [&](msg::JointState& s) {  // 2 s: the encoder reports one value
+  publish_faulty(200, [&](msg::JointState& s) {  // 2 s: the encoder repeats one reading
     if (first) held = s.angle_rad()[knee];
     first = false;
     s.angle_rad()[knee] = held;
@@ -198,8 +198,26 @@ TEST_F(SensorFaults, AFrozenJointIsFlaggedAndTrackingRecovers) {
   ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
   expect_finite_and_bounded();
   expect_tracking_before(fault_seq);
+  // Counted once, and every state from estimator.frozen_after_s (0.15 s) on says the knee is
+  // not used (nis_dof 5, angle_valid false) until it moves again.
+  ASSERT_TRUE(wait_until([&] { return observer_->reason_count("estimator", "frozen_channel") >= 1; }, 3s));
+  EXPECT_EQ(observer_->reason_count("estimator", "frozen_channel"), 1u);
+  int masked = 0, during = 0, ok_during = 0;
+  for (const auto& s : observer_->states("synth01")) {
+    if (s.bridging_gap() || s.joint_seq() < fault_seq + 20 || s.joint_seq() >= good_seq) continue;
+    ++during;
+    masked += s.nis_dof() == 5 && !s.angle_valid()[knee] ? 1 : 0;
+    const auto truth = injector_->truth_at(s.stamp_ns());
+    const double pe = std::max(std::abs(wrap(s.s_l() - truth.s_l)), std::abs(wrap(s.s_r() - truth.s_r)));
+    ok_during += s.locked() && pe < kPhaseTol && std::abs(s.v_hz() / truth.v_hz - 1.0) < kSpeedTol ? 1 : 0;
+  }
+  ASSERT_GT(during, 150);
+  EXPECT_EQ(masked, during) << "the frozen knee is masked in every state after detection";
+  const double within = static_cast<double>(ok_during) / during;
+  std::printf("frozen: %d of %d states during the fault masked, %.0f %% within tolerance\n", masked, during,
+              100.0 * within);
+  EXPECT_GT(within, 0.9) << "tracking continues on the other five channels";
   const Flags f = flags_between(fault_seq, good_seq + 220);
-  EXPECT_GT(f.nonconforming + f.diverged + f.unlocked, 0) << "a frozen joint must show in the flags";
   report("frozen_joint", recovery_after(good_seq), f);
 }
 
@@ -240,9 +258,9 @@ TEST_F(SensorFaults, DelayedSamplesAreBridgedThenUsed) {
   expect_tracking_before(fault_seq);
   ASSERT_TRUE(observer_->wait_status("estimator", "main", [](const auto& s) { return s.published() > 500; }, 3s));
   auto st = observer_->status("estimator");
-  // The 30 late samples arrive in a burst. joint_state is a sensor stream (best effort, the
-  // reader keeps the newest sample only: fresher data wins), so part of a burst can be
-  // overwritten before the estimator takes it; what is lost shows as a gap with its count.
+  // The 30 late samples arrive in a burst. A subject's inbox holds estimator.inbox_depth (16)
+  // samples and drops the oldest when full (fresher data wins; counted as dropped), so part of
+  // the burst is skipped; it shows as a gap with its count (measured: 15 of 30 used).
   EXPECT_LT(st->missing(), 30u) << "late but in order: used, as far as the sensor stream delivered them";
   EXPECT_EQ(st->rejected(), 0u) << "late but in order: not refused";
   int used_late = 0, stamp_regressions = 0;
