@@ -14,19 +14,23 @@ namespace {
 
 const std::string kCmu = std::string(GAITCAST_SHARED_DIR) + "/data/cmu-walk";
 
-// Recorded from a good run (d0f1f62 + working tree of 2026-12-13, causal input, Table II defaults):
-// instants 6996, knee velocity std 8.82 / 19.61 / 28.19 %, knee angle std 8.29 / 20.48 / 25.88 %,
-// phase RMSE 1.89 %, IC median -5.3 ms (IQR 14.0), TO median 25.0 ms (IQR 79.4), coverage angle
-// 0.346, velocity 0.445. Limits: about 25 % above each spread, so estimator tuning that improves
-// things passes and a regression (e.g. trials that never lock) fails.
+// Recorded from a good run (00e85ae, 2026-12-13, causal input, the estimator's defaults):
+// instants 6996, knee velocity std 6.74 / 8.99 / 12.57 %, knee angle std 6.71 / 11.32 / 11.50 %,
+// phase RMSE 1.28 %, IC median -9.4 ms (IQR 16.3), TO median 14.2 ms (IQR 26.4), coverage angle
+// 0.875, velocity 0.918, latent/mean-only knee velocity std ratio at A 0.83. Limits: about 25 %
+// above each spread (coverage: 0.1 below), so tuning that improves things passes and a
+// regression (trials that never lock, an over-eager process-noise boost, miscalibrated
+// variances) fails. An earlier run (Table II process noise, absolute NIS threshold) recorded
+// 8.82 / 19.61 / 28.19 % and would now fail.
 struct Limits {
   int min_instants = 6500;
-  double knee_velocity_std[3] = {11.0, 24.5, 35.0};
-  double knee_angle_std[3] = {10.5, 25.5, 32.5};
-  double phase_rmse_pct = 2.4;
-  double ic_abs_median_ms = 12.0, ic_iqr_ms = 25.0;
-  double to_abs_median_ms = 40.0, to_iqr_ms = 100.0;
-  double min_coverage_angle = 0.25, min_coverage_velocity = 0.33;
+  double knee_velocity_std[3] = {8.5, 11.5, 16.0};
+  double knee_angle_std[3] = {8.5, 14.5, 14.5};
+  double phase_rmse_pct = 1.6;
+  double ic_abs_median_ms = 14.0, ic_iqr_ms = 21.0;
+  double to_abs_median_ms = 20.0, to_iqr_ms = 33.0;
+  double min_coverage_angle = 0.77, min_coverage_velocity = 0.82;
+  double max_ratio_knee_velocity_a = 1.0;  // the latent variables must help (paper Fig. 7)
 };
 
 double at(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
@@ -64,7 +68,7 @@ TEST(ValidationRegression, LosoOnFourCmuSubjects) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_LE(at(kv[h[i]]["std_pct"]), lim.knee_velocity_std[i]) << h[i];
     EXPECT_LE(at(ka[h[i]]["std_pct"]), lim.knee_angle_std[i]) << h[i];
-    EXPECT_LE(std::abs(at(kv[h[i]]["mean_pct"])), 5.0) << "near-unbiased (recorded: up to 3.1 % at C): " << h[i];
+    EXPECT_LE(std::abs(at(kv[h[i]]["mean_pct"])), 5.0) << "near-unbiased: " << h[i];
   }
   EXPECT_LE(at(m["phase_rmse_pct"]), lim.phase_rmse_pct);
   EXPECT_LE(std::abs(at(ev["IC"]["median_ms"])), lim.ic_abs_median_ms);
@@ -73,6 +77,8 @@ TEST(ValidationRegression, LosoOnFourCmuSubjects) {
   EXPECT_LE(at(ev["TO"]["iqr_ms"]), lim.to_iqr_ms);
   EXPECT_GE(at(m["interval_coverage_95"]["angle"]), lim.min_coverage_angle);
   EXPECT_GE(at(m["interval_coverage_95"]["velocity"]), lim.min_coverage_velocity);
+  EXPECT_LE(at(m["ratios_latent_over_baseline"]["trajectory_std"]["knee"]["velocity"]["0.1"]),
+            lim.max_ratio_knee_velocity_a);
 }
 
 }  // namespace
