@@ -45,9 +45,9 @@ P="$probe"
 "$bin/gaitcast-controller-example" --profile gaitcast_secure_controller-1 --subject walker \
   --expect-events 30 --expect-replies 3 --query-period 0.2 --print-period 2 --duration 40 \
   >"$out/controller.log" 2>"$out/controller.err" & pids+=($!); c_pid=$!
-"$P" sub --profile "" --topic gait_events --expect-none --timeout 12 >"$out/plain-events.log" 2>&1 & pids+=($!); plain_e=$!
-"$P" sub --profile "" --topic joint_state --expect-none --timeout 12 >"$out/plain-joints.log" 2>&1 & pids+=($!); plain_j=$!
-"$P" sub --profiles-file "$pki/untrusted/intruder.xml" --profile gaitcast_intruder --topic gait_events \
+"$P" sub --profile "" --subject "" --topic gait_events --expect-none --timeout 12 >"$out/plain-events.log" 2>&1 & pids+=($!); plain_e=$!
+"$P" sub --profile "" --subject "" --topic joint_state --expect-none --timeout 12 >"$out/plain-joints.log" 2>&1 & pids+=($!); plain_j=$!
+"$P" sub --profiles-file "$pki/untrusted/intruder.xml" --profile gaitcast_intruder --subject "" --topic gait_events \
   --expect-none --timeout 12 >"$out/intruder.log" 2>&1 & pids+=($!); intr=$!
 "$P" sub --profile gaitcast_secure_monitor --topic gait_events --expect 1 --timeout 12 >"$out/monitor-events.log" 2>&1 & pids+=($!); mon_e=$!
 "$P" sub --profile gaitcast_secure_monitor --topic gait_state --subject walker --expect 20 --timeout 30 \
