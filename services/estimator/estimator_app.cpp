@@ -162,6 +162,10 @@ void EstimatorApp::publish_status() {
   r.health = degraded ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
   r.detail = std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
              std::to_string(shared_.reinitializations.load()) + " re-initializations";
+  // Legs swapped (or a lock on the wrong leg): see SubjectSlot::check_half_cycle_jump.
+  if (const auto jumps = shared_.half_cycle_jumps.load()) {
+    r.detail += ", " + std::to_string(jumps) + " half-cycle phase jumps (legs swapped?)";
+  }
   if (r.latency.p99_ns > shared_.period_ns) r.detail += "; p99 step latency above the period";
   status_->publish(r, shared_.reasons);
 }

@@ -1,6 +1,7 @@
 #include "estimator/subject_slot.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "common/clock.hpp"
@@ -136,6 +137,7 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
   }
   const GaitEstimate& est = estimator_->estimate();
   if (est.reinitialized) shared_.reinitializations.fetch_add(1, std::memory_order_relaxed);
+  check_half_cycle_jump(est, stamp);
   svc::StateMeta meta;
   meta.joint_seq = seq;
   meta.stamp_ns = stamp;
@@ -214,6 +216,51 @@ void SubjectSlot::mask_frozen_channels(std::int64_t stamp_ns) {
       input_.angle_valid = static_cast<std::uint8_t>(input_.angle_valid & ~bit);
     }
   }
+}
+
+void SubjectSlot::check_half_cycle_jump(const GaitEstimate& est, std::int64_t stamp_ns) {
+  // The gait model is left/right symmetric, so channels of the two legs exchanged (a swapped
+  // connector or configuration) are a consistent walk half a cycle later: the estimator
+  // diverges at the swap and locks on again with s_l following the right leg, and nothing
+  // else says so (tests/system/test_sensor_faults.cpp, docs/reliability.md). Detected here:
+  // after a divergence, once tracking has conformed for 0.5 s again, the new phase is compared
+  // with the last conforming estimate before it, predicted forward (at most 1.5 s: beyond
+  // that a speed change could explain half a cycle). A jump by the phase offset (~0.5) is
+  // counted (ServiceStatus detail "half-cycle phase jumps"): legs swapped, or locked on the
+  // wrong leg before.
+  constexpr int kConformingSteps = 50;
+  constexpr std::int64_t kMaxSpanNs = 1'500'000'000;
+  auto wrap = [](double d) { return d - std::floor(d + 0.5); };
+  if (est.diverged) {
+    if (have_reference_) in_episode_ = true;
+    conforming_run_ = 0;
+  }
+  if (!est.locked() || !est.conforming) {
+    conforming_run_ = 0;
+    return;
+  }
+  ++conforming_run_;
+  if (!in_episode_) {
+    if (!est.diverged) {
+      reference_ = est;  // same sizes after the first copy: no allocation
+      reference_stamp_ns_ = stamp_ns;
+      have_reference_ = true;
+    }
+    return;
+  }
+  if (stamp_ns - reference_stamp_ns_ > kMaxSpanNs) {
+    in_episode_ = false;  // too long to judge; start over from this estimate
+    return;
+  }
+  if (conforming_run_ < kConformingSteps) return;
+  const double tau = static_cast<double>(stamp_ns - reference_stamp_ns_) * 1e-9;
+  const double predicted = reference_.s_l() + reference_.v() * tau;
+  const double jump = wrap(est.s_l() - predicted);
+  const double offset = reference_.x(kIdxDs);
+  if (std::abs(jump) > 0.3 && std::min(std::abs(wrap(jump - offset)), std::abs(wrap(jump + offset))) < 0.1) {
+    shared_.half_cycle_jumps.fetch_add(1, std::memory_order_relaxed);
+  }
+  in_episode_ = false;
 }
 
 void SubjectSlot::on_tick(std::int64_t now_ns) {

@@ -51,7 +51,7 @@ struct SharedContext {
   svc::ReasonCounters reasons;
   svc::LatencyStats latency;
   std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
-      publish_failures{0}, reinitializations{0}, internal_errors{0};
+      publish_failures{0}, reinitializations{0}, internal_errors{0}, half_cycle_jumps{0};
 };
 
 class SubjectSlot {
@@ -84,6 +84,8 @@ class SubjectSlot {
   void reject(svc::Reason r) { shared_.reasons.add(r); }
   /// Masks channels whose angle is stuck while others move (see Reason::kFrozenChannel).
   void mask_frozen_channels(std::int64_t stamp_ns);
+  /// After a divergence: did the estimator lock on again half a cycle off (legs swapped)?
+  void check_half_cycle_jump(const GaitEstimate& est, std::int64_t stamp_ns);
   /// Publishes out_ filled from `est`; latency/overrun accounting when receipt_ns > 0.
   void publish(const GaitEstimate& est, const Vector6& angle, std::uint8_t angle_valid,
                const svc::StateMeta& meta, std::int64_t receipt_ns);
@@ -122,6 +124,11 @@ class SubjectSlot {
   std::uint8_t last_locked_angle_valid_ = 0;
   std::int64_t last_locked_stamp_ns_ = 0;
   bool have_locked_ = false;
+  // Half-cycle jump check: the last conforming locked estimate before a divergence episode.
+  GaitEstimate reference_;
+  std::int64_t reference_stamp_ns_ = 0;
+  bool have_reference_ = false, in_episode_ = false;
+  int conforming_run_ = 0;
   bool bridging_ = false;  // currently publishing predicted states
   Eigen::MatrixXd scratch_;
   HorizonPrediction horizon_;

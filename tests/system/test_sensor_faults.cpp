@@ -56,8 +56,20 @@ class SensorFaults : public ::testing::Test {
     w.noise_deg = 0.2;
     return w;
   }
+  /// The estimator's count of half-cycle phase jumps (ServiceStatus detail), 0 when absent.
+  std::uint64_t half_cycle_jumps() {
+    auto s = observer_->status("estimator");
+    if (!s) return 0;
+    const std::string d = s->detail().to_string();
+    const auto pos = d.find(" half-cycle phase jumps");
+    if (pos == std::string::npos) return 0;
+    const auto start = d.rfind(' ', pos - 1);
+    return std::stoull(d.substr(start + 1, pos - start - 1));
+  }
   void TearDown() override {
     if (!estimator_) return;
+    // Only a swap of the legs may look like one (the other faults lock on at the right phase).
+    if (!expect_half_cycle_jumps_) EXPECT_EQ(half_cycle_jumps(), 0u) << observer_->status("estimator")->detail();
     EXPECT_TRUE(estimator_->running()) << "the estimator died:\n" << estimator_->log();
     estimator_->signal(SIGTERM);
     EXPECT_EQ(estimator_->wait(10s), std::optional<int>(0)) << estimator_->log();
@@ -177,6 +189,7 @@ class SensorFaults : public ::testing::Test {
   std::unique_ptr<Observer> observer_;
   std::unique_ptr<Process> estimator_;
   std::unique_ptr<JointInjector> injector_;
+  bool expect_half_cycle_jumps_ = false;
 };
 
 TEST_F(SensorFaults, AFrozenJointIsMaskedCountedAndTrackingContinues) {
@@ -393,6 +406,11 @@ TEST_F(SensorFaults, SwappedLegsAreFlaggedAndTrackingRecoversWhenFixed) {
   const Flags f = flags_between(fault_seq, fault_seq + 150);
   EXPECT_GT(f.nonconforming + f.diverged, 0) << "a swap is a phase jump of half a cycle: flagged";
   report("legs_swapped", recovery_after(good_seq), f);
+  // The swap and its undoing are each a half-cycle jump (ServiceStatus detail).
+  expect_half_cycle_jumps_ = true;
+  ASSERT_TRUE(observer_->wait_status("estimator", "main", [](const auto&) { return true; }, 3s));
+  EXPECT_TRUE(wait_until([&] { return half_cycle_jumps() >= 2; }, 3s)) << observer_->status("estimator")->detail();
+  std::printf("legs swapped: %llu half-cycle phase jumps reported\n", static_cast<unsigned long long>(half_cycle_jumps()));
 }
 
 }  // namespace
