@@ -107,7 +107,9 @@ def row_err(shift, r):
         worst = max(worst, abs(r[1 + c] - v))
     return worst
 def err(shift, rows):
-    return max(row_err(shift, r) for r in rows)
+    # Median, not max: rows interpolated over a gap must not pull the shift off the samples.
+    e = sorted(row_err(shift, r) for r in rows)
+    return e[len(e) // 2]
 angles = sorted(t for t in glob.glob(f"{out}/trials/rec1_rec*.csv") if not t.endswith("_events.csv"))
 check(len(angles) == int(summary["trials"]), f"files: {angles}")
 fs = [(float(r[0]), r[1]) for r in list(csv.reader(open(f"{out}/footswitch.csv")))[1:]]
@@ -123,7 +125,7 @@ for path in angles:
     check(max(abs(d - 0.01) for d in dt) < 1e-6, "time is not uniform at 100 Hz")
     # time_s counts from the session's first sample in every trial (a later trial starts
     # later), so the source start is the same small shift for all of them.
-    probe_rows = data[::10]
+    probe_rows = data[::5]
     best = min((err(k * 1e-3, probe_rows), k * 1e-3) for k in range(0, 1000))
     best = min((err(best[1] + k * 1e-5, probe_rows), best[1] + k * 1e-5) for k in range(-100, 101))
     errs = [row_err(best[1], r) for r in data]
