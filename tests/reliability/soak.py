@@ -67,7 +67,8 @@ def main():
     p.add_argument("--duration", type=float, default=120.0, help="measured seconds")
     p.add_argument("--warmup", type=float, default=8.0, help="seconds before counting and the first RSS")
     p.add_argument("--subjects", type=int, default=50)
-    p.add_argument("--rate", type=int, default=100, help="bridge rate per subject, Hz")
+    p.add_argument("--rate", type=int, default=100, choices=[100, 200, 500],
+                   help="bridge rate per subject, Hz (the estimator runs at 100 Hz)")
     p.add_argument("--clients", type=int, default=10)
     p.add_argument("--client-rate", type=float, default=100.0, help="horizon requests per second per client")
     p.add_argument("--timeout-ms", type=int, default=200)
@@ -107,7 +108,7 @@ def main():
                                str(args.warmup), "--duration", str(args.duration), "--clients", str(args.clients),
                                "--rate", str(args.client_rate), "--subjects", str(args.subjects),
                                "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,
-                               "--period-ms", str(1000.0 / args.rate * (args.rate // 100 or 1))],
+                               "--period-ms", "10", "--decimation", str(max(1, args.rate // 100))],
                               stdout=subprocess.PIPE, stderr=open(os.path.join(work, "client.log"), "w"), env=env())
     t0 = time.monotonic()
     rss = {n: [] for n in procs}  # (seconds since start, KiB)

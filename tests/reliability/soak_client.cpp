@@ -75,7 +75,7 @@ dds::ParticipantPtr participant(int domain, const std::string& name, bool shm) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Soak client: horizon queries at a fixed rate plus loss/miss accounting of gait_state/gait_events"};
-  int domain = 0, clients = 10, subjects = 1, timeout_ms = 200;
+  int domain = 0, clients = 10, subjects = 1, timeout_ms = 200, decimation = 1;
   double duration = 60, warmup = 5, rate = 100, period_ms = 10;
   std::string transports = "udp", prefix = "synth";
   app.add_option("--domain", domain)->required();
@@ -87,6 +87,8 @@ int run(int argc, char** argv) {
   app.add_option("--prefix", prefix);
   app.add_option("--timeout-ms", timeout_ms, "A reply later than this counts as a timeout");
   app.add_option("--period-ms", period_ms, "A state later than this after its JointState is a missed step");
+  app.add_option("--decimation", decimation, "JointStates per estimator step (bridge rate / estimator rate)")
+      ->check(CLI::Range(1, 100));
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
   CLI11_PARSE(app, argc, argv);
   runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
@@ -124,7 +126,10 @@ int run(int argc, char** argv) {
       }
       if (!s.locked()) ++sub.unlocked;
       if (s.publish_mono_ns() - s.joint_publish_mono_ns() > period_ns) ++sub.late;
-      if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + 1) sub.never += s.joint_seq() - sub.last_joint_seq - 1;
+      const auto d = static_cast<std::uint64_t>(decimation);
+      if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + d) {
+        sub.never += (s.joint_seq() - sub.last_joint_seq) / d - 1;
+      }
       sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
     });
     dds::Reader<msg::GaitEventsPubSubType> events(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
