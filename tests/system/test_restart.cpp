@@ -72,7 +72,9 @@ TEST(Restart, AKilledEstimatorRelocksAfterRestartWhilePredictionReportsStale) {
       relocked = true;
       break;
     }
-    if (r) EXPECT_TRUE(r->status() == msg::REPLY_ESTIMATE_STALE || r->status() == msg::REPLY_NO_ESTIMATE_YET) << r->status();
+    if (r) {
+      EXPECT_TRUE(r->status() == msg::REPLY_ESTIMATE_STALE || r->status() == msg::REPLY_NO_ESTIMATE_YET) << r->status();
+    }
     std::this_thread::sleep_for(50ms);
   }
   const double relock_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - restarted_at).count();

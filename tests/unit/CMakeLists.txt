@@ -9,7 +9,12 @@ gaitcast_add_test(test_preprocess SOURCES test_preprocess.cpp)
 gaitcast_add_test(test_window_gradient SOURCES test_window_gradient.cpp)
 gaitcast_add_test(test_estimator SOURCES test_estimator.cpp)
 gaitcast_add_test(test_mhe_vs_ekf SOURCES test_mhe_vs_ekf.cpp)
-gaitcast_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS ${CMAKE_DL_LIBS})
+# Replaces malloc/calloc/realloc to count allocations, which ASan and TSan must own (the test
+# segfaults under TSan and is meaningless under ASan): only in builds without a sanitizer. The
+# property it checks is tested by the normal build, which CI runs.
+if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ)
+  gaitcast_add_test(test_no_allocation SOURCES test_no_allocation.cpp LIBS ${CMAKE_DL_LIBS})
+endif()
 gaitcast_add_test(test_causal_differentiator SOURCES test_causal_differentiator.cpp)
 gaitcast_add_test(test_estimator_synth SOURCES test_estimator_synth.cpp)
 gaitcast_add_test(test_predictor SOURCES test_predictor.cpp)

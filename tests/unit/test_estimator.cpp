@@ -125,7 +125,9 @@ TEST(Estimator, RecoversAfterHalfSecondGap) {
       EXPECT_TRUE(e.locked());
       EXPECT_LT(std::abs(phase_error(e.s_l(), w.s_l[i])), 0.01) << "t=" << t;
     }
-    if (t >= 3.5 && t < 3.5 + 1e-9 + 0.01 && w.samples[i - 1].t_s < 3.5 && t >= 3.5) EXPECT_TRUE(e.after_gap) << "first sample after the gap";
+    if (t >= 3.5 && t < 3.5 + 1e-9 + 0.01 && w.samples[i - 1].t_s < 3.5) {
+      EXPECT_TRUE(e.after_gap) << "first sample after the gap";
+    }
   }
 }
 
