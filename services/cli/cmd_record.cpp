@@ -122,8 +122,11 @@ int run_record(const RecordOptions& o) {
   }
   fs::create_directories(opt.out);
 
-  runtime::StopSignal stop;
+  // The queue outlives the StopSignal: its destructor joins the watcher thread, which runs the
+  // on_stop callback (queue.close()); the other order let a SIGTERM's close() notify a queue
+  // being destroyed (found by ThreadSanitizer in deploy_record).
   runtime::BoundedQueue<record::JointSample> queue(opt.queue);
+  runtime::StopSignal stop;
   stop.on_stop([&] { queue.close(); });
 
   dds::ParticipantConfig pc;
