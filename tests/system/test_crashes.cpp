@@ -70,7 +70,9 @@ TEST(Crashes, AKilledBridgeLeavesTheOthersRunningAndStaleAnswersUntilItIsBack) {
   while (since(killed_at) < 4.0) {
     auto r = ask(p.observer);
     ASSERT_TRUE(r) << "the prediction service must keep answering";
-    if (since(killed_at) > 0.1) EXPECT_FALSE(ok_and_fresh(r)) << "an answer from a measured estimate after the kill";
+    if (since(killed_at) > 0.1) {
+      EXPECT_FALSE(ok_and_fresh(r)) << "an answer from a measured estimate after the kill";
+    }
     if (r->status() == msg::REPLY_ESTIMATE_STALE) {
       stale_after = since(killed_at);
       EXPECT_TRUE(r->predictions().empty());

@@ -34,14 +34,18 @@ class FileTrust : public ::testing::Test {
     const std::string p = dir_ + "/" + name;
     std::filesystem::copy_file(model_path(), p, std::filesystem::copy_options::overwrite_existing);
     EXPECT_EQ(chmod(p.c_str(), mode), 0);  // explicit: the umask must not decide
-    if (geteuid() == 0) EXPECT_EQ(chown(p.c_str(), owner, owner), 0);
+    if (geteuid() == 0) {
+      EXPECT_EQ(chown(p.c_str(), owner, owner), 0);
+    }
     return p;
   }
   std::string write(const std::string& name, const std::string& text, mode_t mode, uid_t owner = 0) {
     const std::string p = dir_ + "/" + name;
     std::ofstream(p) << text;
     EXPECT_EQ(chmod(p.c_str(), mode), 0);
-    if (geteuid() == 0) EXPECT_EQ(chown(p.c_str(), owner, owner), 0);
+    if (geteuid() == 0) {
+      EXPECT_EQ(chown(p.c_str(), owner, owner), 0);
+    }
     return p;
   }
   Outcome run(const std::string& program, const std::vector<std::string>& args) {

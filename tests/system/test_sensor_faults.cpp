@@ -69,7 +69,9 @@ class SensorFaults : public ::testing::Test {
   void TearDown() override {
     if (!estimator_) return;
     // Only a swap of the legs may look like one (the other faults lock on at the right phase).
-    if (!expect_half_cycle_jumps_) EXPECT_EQ(half_cycle_jumps(), 0u) << observer_->status("estimator")->detail();
+    if (!expect_half_cycle_jumps_) {
+      EXPECT_EQ(half_cycle_jumps(), 0u) << observer_->status("estimator")->detail();
+    }
     EXPECT_TRUE(estimator_->running()) << "the estimator died:\n" << estimator_->log();
     estimator_->signal(SIGTERM);
     EXPECT_EQ(estimator_->wait(10s), std::optional<int>(0)) << estimator_->log();
