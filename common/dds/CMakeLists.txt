@@ -7,6 +7,8 @@ add_library(gaitcast_dds STATIC
   endpoint_status.cpp
   endpoints.cpp
   topic.cpp
+  id_filter.cpp
+  id_filter_factory.cpp
   message_bounds.cpp
   request_reply.cpp
 )

@@ -6,8 +6,9 @@
 /// the sample's identity (writer GUID + sequence number); the service writes the reply with
 /// WriteParams::related_sample_identity set to the request's SampleInfo::sample_identity; the
 /// client matches SampleInfo::related_sample_identity against its pending requests. The
-/// client's reply reader is content-filtered on "client_id = '<id>'", so each client only
-/// receives its own replies (the writer filters them out before sending).
+/// client's reply reader is content-filtered on "client_id = '<id>'" with the id filter
+/// (id_filter.hpp): every client receives every reply (writer-side filtering is off,
+/// endpoint_qos.cpp) and drops the others' after reading a few bytes of each payload.
 ///
 /// Requirements on the types: Request and Reply both have `client_id` (string) and
 /// `request_id` (uint64) members; the service copies both into its reply.

@@ -2,6 +2,9 @@
 
 #include <fastdds/dds/log/Log.hpp>
 
+#include "dds/id_filter.hpp"
+#include "dds/id_filter_factory.hpp"
+
 namespace gaitcast::dds::detail {
 
 fdds::Topic* create_topic(Participant& participant, fdds::TypeSupport type,
@@ -40,9 +43,24 @@ fdds::ContentFilteredTopic* create_filtered_topic(Participant& participant, fdds
                                                   const std::string& name,
                                                   const std::string& expression,
                                                   const std::vector<std::string>& parameters) {
+  // The id filter (id_filter.hpp), not Fast DDS's DDSSQL one: checked here first so that a
+  // refused expression gets a message rather than a null topic.
+  const std::string type_name = topic->get_type_name();
+  const auto field = id_field_of(type_name);
+  if (!field) throw DdsError("cannot filter topic '" + topic->get_name() + "': type " + type_name + " has no id field");
+  std::string error;
+  const auto spec = parse_id_filter(expression, parameters, error);
+  if (!spec) throw DdsError("content filter '" + name + "' (" + expression + "): " + error);
+  if (spec->field != *field) {
+    throw DdsError("content filter '" + name + "' (" + expression + "): " + type_name + " can be filtered on " +
+                   *field + " only");
+  }
   std::lock_guard<std::mutex> lock(participant.entity_mutex());
+  if (!ensure_id_filter_registered(participant.get())) {
+    throw DdsError("cannot register the content filter class " + std::string(kIdFilterClass));
+  }
   fdds::ContentFilteredTopic* filtered =
-      participant.get().create_contentfilteredtopic(name, topic, expression, parameters);
+      participant.get().create_contentfilteredtopic(name, topic, expression, parameters, kIdFilterClass);
   if (filtered == nullptr) {
     throw DdsError("cannot create content filter '" + name + "' (" + expression +
                    ") on topic '" + topic->get_name() + "'");

@@ -92,7 +92,9 @@ class Topic {
   }
 
   /// A content-filtered view for readers, e.g. filtered("gaitcast/horizon/reply/c1",
-  /// "client_id = %0", {"'c1'"}) (string parameters need single quotes).
+  /// "client_id = %0", {"'c1'"}) (string parameters need single quotes). The filter is the id
+  /// filter (id_filter.hpp: '=' / LIKE terms on the type's id field joined by OR); anything
+  /// else throws DdsError.
   FilteredTopic<P> filtered(const std::string& name, const std::string& expression,
                             const std::vector<std::string>& parameters) const {
     return FilteredTopic<P>(state_, name, expression, parameters);

@@ -50,8 +50,8 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   if (filter.empty()) {
     joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(*joint_topic_, dds::StreamKind::kSensor, callback);
   } else {
-    // The writer filters (Fast DDS writer-side content filtering), so other shards' subjects
-    // cost this process nothing.
+    // Other shards' subjects are dropped on receipt by the id filter (common/dds/id_filter.hpp)
+    // after reading their subject_id from the payload: no deserialization, no queueing.
     auto filtered = joint_topic_->filtered(std::string(dds::kJointStateTopic) + "/shard/" + config_.common.instance,
                                            filter, {});
     joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(filtered, dds::StreamKind::kSensor, callback);

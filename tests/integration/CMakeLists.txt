@@ -22,6 +22,7 @@ endfunction()
 
 gaitcast_add_dds_test(test_dds_roundtrip)
 gaitcast_add_dds_test(test_request_reply)
+gaitcast_add_dds_test(test_id_filter)
 gaitcast_add_dds_test(test_message_bounds)
 gaitcast_add_dds_test(test_dds_teardown)
 gaitcast_add_dds_test(test_loopback_qos)
