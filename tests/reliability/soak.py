@@ -9,7 +9,10 @@ a networked profile is removed). While it runs, samples the RSS of each service 
 --rss-period seconds. At the end: prints a markdown report and a JSON line, and fails (exit 1)
 unless
   - every service is still running and exits 0 on SIGTERM,
-  - no step was missed (no state later than one period after its JointState, none missing),
+  - no step was missed: every JointState got its state, none later than one period after it,
+    except where a host stall (the machine not running a SCHED_FIFO 99 probe thread pinned to a
+    CPU: hypervisor or kernel, nothing a process can prevent) accounts for the delay or the
+    skipped samples; those are reported,
   - no sample was lost on the reliable topics (gait_state and gait_events seq numbers, and no
     horizon request went unanswered within --timeout-ms),
   - memory is flat: RSS at the end minus RSS after the warm-up <= max(--rss-slack-mib,
@@ -76,6 +79,13 @@ def main():
     p.add_argument("--workers", type=int, default=0, help="estimator.workers (0 = cores)")
     p.add_argument("--set", action="append", default=[], metavar="SERVICE:KEY=VALUE",
                    help="extra --set for one service (prediction, estimator, bridge), repeatable")
+    p.add_argument("--nice", type=int, default=0,
+                   help="run the services and the client at this nice value (as tests/bench/service_bench.py "
+                        "--nice; e.g. -15 on a host shared with other load)")
+    p.add_argument("--rt-priority", type=int, default=0,
+                   help="run the three services SCHED_FIFO at this priority (chrt -f; 1-99, root), as an "
+                        "exoskeleton deployment would (deploy/systemd: CPUSchedulingPolicy=fifo); the client "
+                        "stays at --nice")
     p.add_argument("--rss-period", type=float, default=5.0)
     p.add_argument("--rss-slack-mib", type=float, default=4.0)
     p.add_argument("--rss-slack-pct", type=float, default=5.0)
@@ -87,7 +97,12 @@ def main():
     common = ["--domain", str(args.domain), "--set", f"dds.transports={args.transports}", "--log-level", "warn"]
     logs, procs = {}, {}
 
+    niced = ["nice", "-n", str(args.nice)] if args.nice else []
+
+    realtime = ["chrt", "-f", str(args.rt_priority)] if args.rt_priority else []
+
     def start(name, cmd):
+        cmd = (realtime or niced) + cmd
         logs[name] = open(os.path.join(work, f"{name}.log"), "w")
         procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
 
@@ -104,7 +119,7 @@ def main():
     time.sleep(1.0)
     start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(args.subjects), "--rate", str(args.rate),
                      "--duration", str(total + 15), "--set", "bridge.wait_for_readers=1"] + common + extra["bridge"])
-    client = subprocess.Popen([args.client or f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
+    client = subprocess.Popen(niced + [args.client or f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
                                str(args.warmup), "--duration", str(args.duration), "--clients", str(args.clients),
                                "--rate", str(args.client_rate), "--subjects", str(args.subjects),
                                "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,
@@ -151,8 +166,15 @@ def main():
     for n, c in exits.items():
         if c != 0:
             failures.append(f"{n} exit {c}")
-    if r["missed_steps"]:
-        failures.append(f"missed steps {r['missed_steps']} ({r['late_steps']} late + {r['never_estimated']} never)")
+    # A late state the host stall probe accounts for (the hypervisor did not run the vCPU) is
+    # reported, not failed: nothing the services do can prevent it (soak_client.cpp).
+    missed = r["never_unexplained"] + r["late_unexplained"]
+    if missed:
+        failures.append(f"missed steps {missed} without a host stall ({r['late_unexplained']} late + "
+                        f"{r['never_unexplained']} never estimated)")
+    if r["stall_probe_realtime_threads"] < r["stall_probe_cpus"] and (r["late_steps"] or r["never_estimated"]):
+        failures.append("the host stall probe did not get SCHED_FIFO on every CPU (not root?): late states "
+                        "cannot be told from service stalls")
     if r["states_lost"] or r["events_lost"]:
         failures.append(f"lost on reliable topics: {r['states_lost']} gait_state, {r['events_lost']} gait_events")
     if r["request_timeouts"] or r["send_failed"]:
@@ -175,7 +197,7 @@ def main():
 
     print(f"# gaitcast soak: {args.subjects} subjects at {args.rate} Hz, {args.clients} clients at "
           f"{args.client_rate:g} Hz, {args.duration:g} s measured after {args.warmup:g} s ({args.transports}, "
-          f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
+          f"nice {args.nice}, SCHED_FIFO {args.rt_priority or 'off'}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
     print("command: " + " ".join(sys.argv) + "\n")
     print("| service | RSS start MiB (t s) | RSS end MiB (t s) | peak MiB | end - start MiB |")
     print("|---|---|---|---|---|")
@@ -183,9 +205,14 @@ def main():
         print(f"| {n} | {s / 1024:.1f} ({ts:g}) | {e / 1024:.1f} ({te:g}) | {pk / 1024:.1f} | {g / 1024:+.2f} |")
     est = r["status"].get("estimator/main", {})
     print()
-    print(f"- steps: {r['states_received'] - r['bridged_states']} states received, missed {r['missed_steps']} "
-          f"({r['late_steps']} later than one period, {r['never_estimated']} never estimated), "
+    print(f"- steps: {r['states_received'] - r['bridged_states']} states received, missed {missed} without a host "
+          f"stall ({r['late_unexplained']} later than one period, {r['never_unexplained']} never estimated); in all "
+          f"{r['late_steps']} later than one period ({r['late_explained_by_host_stalls']} during host stalls) and "
+          f"{r['never_estimated']} never estimated ({r['never_explained_by_host_stalls']} during host stalls); "
           f"{r['unlocked_states']} unlocked, {r['bridged_states']} bridged")
+    print(f"- host stall probe (SCHED_FIFO 99 on {r['stall_probe_realtime_threads']}/{r['stall_probe_cpus']} CPUs): "
+          f"{r['host_stalls']} wake-ups more than {r['stall_threshold_ms']:g} ms late, worst "
+          f"{r['host_stall_worst_ms']:.1f} ms")
     print(f"- reliable topics: gait_state {r['states_received']} received / {r['states_lost']} lost, gait_events "
           f"{r['events_received']} received / {r['events_lost']} lost, {r['duplicate_or_old']} duplicate or old")
     print(f"- horizon requests: {r['requests_sent']} sent ({r['request_rate_hz']:.0f}/s), {r['replies_ok']} ok, "

@@ -9,6 +9,12 @@
 //    topics are reliable: any gap is a lost sample), states later than one period after their
 //    JointState (missed steps, the capacity criterion of tests/bench/service_probe.cpp),
 //    JointStates without a state (joint_seq jumping), bridged / unlocked states;
+//  - a host stall probe: one SCHED_FIFO 99 thread pinned to each CPU sleeps 1 ms in a loop and
+//    records every wake-up more than --stall-ms late. Nothing in the guest can delay such a
+//    thread (it outranks every process and does no work), so such a wake-up is the hypervisor
+//    not running that vCPU. A late state is "explained by a host stall" when, without the
+//    stalled time overlapping its JointState-to-GaitState interval, it would have been in time;
+//    soak.py fails on unexplained late states only (docs/reliability.md "Soak");
 // and prints one JSON object. Counting starts after --warmup (start-up searches).
 #include <algorithm>
 #include <atomic>
@@ -16,6 +22,10 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -55,10 +65,101 @@ struct SeqTrack {
   }
 };
 
+struct Interval {
+  std::int64_t begin = 0, end = 0;  // CLOCK_MONOTONIC ns
+};
+
 struct SubjectStats {
   SeqTrack states, events;
   std::uint64_t late = 0, never = 0, bridged = 0, unlocked = 0, last_joint_seq = 0;
+  std::int64_t last_joint_publish_ns = 0;
 };
+
+// JointStates that never got a state: the gap between two consecutive estimated ones.
+struct Skip {
+  Interval between;  // publication of the JointStates before and after the gap
+  std::uint64_t steps = 0;
+};
+
+// Host stalls seen by SCHED_FIFO 99 threads, one pinned to each CPU (see the file comment).
+class StallProbe {
+ public:
+  explicit StallProbe(std::int64_t threshold_ns) : threshold_ns_(threshold_ns) {
+    cpus_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    for (int cpu = 0; cpu < cpus_; ++cpu) threads_.emplace_back([this, cpu] { run(static_cast<unsigned>(cpu)); });
+  }
+  ~StallProbe() { stop(); }
+  void stop() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+    threads_.clear();
+  }
+  /// Threads that got SCHED_FIFO 99 and their CPU (needs root); with fewer than cpus(), a
+  /// late wake-up could be guest load and nothing is excused.
+  int realtime_threads() const { return realtime_threads_; }
+  int cpus() const { return cpus_; }
+  std::vector<Interval> stalls() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stalls_;
+  }
+  std::int64_t worst_ns() const { return worst_ns_; }
+
+ private:
+  void run(unsigned cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    sched_param param{};
+    param.sched_priority = 99;
+    const bool pinned = pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+    const bool fifo = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+    if (pinned && fifo) ++realtime_threads_;
+    const timespec one_ms{0, 1'000'000};
+    while (!stop_) {
+      const std::int64_t before = svc::mono_ns();
+      nanosleep(&one_ms, nullptr);
+      const std::int64_t after = svc::mono_ns();
+      const std::int64_t late = after - before - 1'000'000;
+      if (late > threshold_ns_) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stalls_.push_back({before + 1'000'000, after});
+        worst_ns_ = std::max(worst_ns_, late);
+      }
+    }
+  }
+
+  const std::int64_t threshold_ns_;
+  std::atomic<bool> stop_{false};
+  int cpus_ = 1;
+  std::atomic<int> realtime_threads_{0};
+  mutable std::mutex mutex_;
+  std::vector<Interval> stalls_;
+  std::int64_t worst_ns_ = 0;
+  std::vector<std::thread> threads_;
+};
+
+// Stalled time inside [iv.begin, iv.end] (stalls may overlap each other: merged first).
+std::int64_t stalled_within(const Interval& iv, const std::vector<Interval>& merged) {
+  std::int64_t total = 0;
+  for (const auto& st : merged) {
+    const std::int64_t b = std::max(iv.begin, st.begin), e = std::min(iv.end, st.end);
+    if (e > b) total += e - b;
+  }
+  return total;
+}
+
+std::vector<Interval> merge(std::vector<Interval> v) {
+  std::sort(v.begin(), v.end(), [](const Interval& a, const Interval& b) { return a.begin < b.begin; });
+  std::vector<Interval> out;
+  for (const auto& iv : v) {
+    if (!out.empty() && iv.begin <= out.back().end) {
+      out.back().end = std::max(out.back().end, iv.end);
+    } else {
+      out.push_back(iv);
+    }
+  }
+  return out;
+}
 
 struct ClientStats {
   std::uint64_t sent = 0, ok = 0, stale = 0, other = 0, timeouts = 0, send_failed = 0, behind = 0;
@@ -90,6 +191,8 @@ int run(int argc, char** argv) {
   app.add_option("--decimation", decimation, "JointStates per estimator step (bridge rate / estimator rate)")
       ->check(CLI::Range(1, 100));
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
+  double stall_ms = 2.0;
+  app.add_option("--stall-ms", stall_ms, "A probe wake-up later than this is a host stall")->check(CLI::Range(0.1, 100.0));
   CLI11_PARSE(app, argc, argv);
   runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
   const bool shm = transports == "udp+shm";
@@ -106,6 +209,9 @@ int run(int argc, char** argv) {
   std::map<std::string, nlohmann::json> statuses;
   std::atomic<bool> measuring{false}, stop{false};
   std::vector<ClientStats> client_stats(static_cast<std::size_t>(clients));
+  std::vector<Interval> late_intervals;
+  std::vector<Skip> skips;
+  StallProbe probe(static_cast<std::int64_t>(stall_ms * 1e6));
   {
     auto monitor = participant(domain, "gaitcast-soak-monitor", shm);
     dds::Topic<msg::GaitStatePubSubType> st(monitor, dds::kGaitStateTopic);
@@ -116,7 +222,10 @@ int run(int argc, char** argv) {
       SubjectStats& sub = per_subject[s.subject_id().to_string()];
       if (!measuring) {  // keep the seq so the first measured one is compared with it
         sub.states.last = std::max(sub.states.last, s.seq());
-        if (!s.bridging_gap()) sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
+        if (!s.bridging_gap() && s.joint_seq() > sub.last_joint_seq) {
+          sub.last_joint_seq = s.joint_seq();
+          sub.last_joint_publish_ns = s.joint_publish_mono_ns();
+        }
         return;
       }
       sub.states.add(s.seq());
@@ -125,12 +234,20 @@ int run(int argc, char** argv) {
         return;
       }
       if (!s.locked()) ++sub.unlocked;
-      if (s.publish_mono_ns() - s.joint_publish_mono_ns() > period_ns) ++sub.late;
+      if (s.publish_mono_ns() - s.joint_publish_mono_ns() > period_ns) {
+        ++sub.late;
+        late_intervals.push_back({s.joint_publish_mono_ns(), s.publish_mono_ns()});
+      }
       const auto d = static_cast<std::uint64_t>(decimation);
       if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + d) {
-        sub.never += (s.joint_seq() - sub.last_joint_seq) / d - 1;
+        const std::uint64_t steps = (s.joint_seq() - sub.last_joint_seq) / d - 1;
+        sub.never += steps;
+        skips.push_back({{sub.last_joint_publish_ns, s.joint_publish_mono_ns()}, steps});
       }
-      sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
+      if (s.joint_seq() > sub.last_joint_seq) {
+        sub.last_joint_seq = s.joint_seq();
+        sub.last_joint_publish_ns = s.joint_publish_mono_ns();
+      }
     });
     dds::Reader<msg::GaitEventsPubSubType> events(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -214,6 +331,7 @@ int run(int argc, char** argv) {
     for (auto& t : threads) t.join();
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
+  probe.stop();
   runtime::shutdown_fastdds_log();
 
   std::lock_guard<std::mutex> lock(mutex);
@@ -239,6 +357,31 @@ int run(int argc, char** argv) {
   out["late_steps"] = late;
   out["never_estimated"] = never;
   out["missed_steps"] = late + never;
+  // Late states the host's stalls account for: on time once the stalled time is taken out.
+  const auto stalls = merge(probe.stalls());
+  std::uint64_t explained = 0;
+  const bool probe_valid = probe.realtime_threads() == probe.cpus();
+  for (const auto& iv : late_intervals) {
+    if (!probe_valid) break;
+    if (iv.end - iv.begin - stalled_within(iv, stalls) <= period_ns) ++explained;
+  }
+  // Skipped JointStates the host's stalls account for: the bridge (or estimator) lost at least
+  // that many periods to stalls between the estimated samples either side.
+  std::uint64_t never_explained = 0;
+  for (const auto& sk : skips) {
+    if (!probe_valid) break;
+    const std::int64_t stalled = stalled_within(sk.between, stalls);
+    if (stalled >= static_cast<std::int64_t>(sk.steps) * period_ns) never_explained += sk.steps;
+  }
+  out["late_explained_by_host_stalls"] = explained;
+  out["late_unexplained"] = late - explained;
+  out["never_explained_by_host_stalls"] = never_explained;
+  out["never_unexplained"] = never - never_explained;
+  out["stall_probe_realtime_threads"] = probe.realtime_threads();
+  out["stall_probe_cpus"] = probe.cpus();
+  out["host_stalls"] = stalls.size();
+  out["host_stall_worst_ms"] = static_cast<double>(probe.worst_ns()) * 1e-6;
+  out["stall_threshold_ms"] = stall_ms;
   out["bridged_states"] = bridged;
   out["unlocked_states"] = unlocked;
   std::uint64_t sent = 0, ok = 0, stale = 0, other = 0, timeouts = 0, failed = 0, behind = 0;
