@@ -44,6 +44,14 @@ if(GAITCAST_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# True in every build compiled with ASan (GAITCAST_SANITIZE=address, and the fuzz build, whose
+# test suite deploy/test-sanitizers ci runs): tests set their ASAN_OPTIONS from it.
+if(GAITCAST_SANITIZE STREQUAL "address" OR GAITCAST_FUZZ)
+  set(GAITCAST_ASAN ON)
+else()
+  set(GAITCAST_ASAN OFF)
+endif()
+
 # Executables land next to each other in build/bin so scripts find them in one place.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

@@ -13,7 +13,7 @@ target_link_libraries(gaitcast-dds-probe PRIVATE gaitcast_dds gaitcast_runtime C
 
 # libfastrtps 2.9 trips ASan's new-delete-type-mismatch check (see tests/integration).
 set(deploy_env "")
-if(GAITCAST_SANITIZE STREQUAL "address")
+if(GAITCAST_ASAN)
   set(deploy_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
 

@@ -6,7 +6,7 @@ target_link_libraries(gaitcast_dds_test_support PUBLIC gaitcast_dds)
 # libfastrtps 2.9 itself trips ASan's new-delete-type-mismatch check when a DataReader is
 # deleted (inside RTPSReader::~RTPSReader, not our code); everything else stays checked.
 set(dds_test_env "")
-if(GAITCAST_SANITIZE STREQUAL "address")
+if(GAITCAST_ASAN)
   set(dds_test_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
 

@@ -14,7 +14,7 @@ target_compile_definitions(gaitcast_system_support PUBLIC
   GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json")
 
 set(system_test_env "")
-if(GAITCAST_SANITIZE STREQUAL "address")
+if(GAITCAST_ASAN)
   set(system_test_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
 
