@@ -21,32 +21,16 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from gaitcast_loopback import loopback_env, make_model  # noqa: E402
+
 CLK_TCK = os.sysconf("SC_CLK_TCK")
-UNSAFE_ENV = ("GAITCAST_DDS_PROFILE", "GAITCAST_DDS_DOMAIN", "GAITCAST_DDS_TRANSPORTS",
-              "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER")
-
-
-def env():
-    e = dict(os.environ)
-    for k in UNSAFE_ENV:
-        e.pop(k, None)
-    return e
 
 
 def cpu_seconds(pid):
     with open(f"/proc/{pid}/stat") as f:
         fields = f.read().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime + stime
-
-
-def make_model(bin_dir, work):
-    data = os.path.join(work, "synth")
-    model = os.path.join(work, "model.json")
-    subprocess.run([f"{bin_dir}/gaitcast", "synth", "--subjects", "8", "--duration", "60", "--seed", "3",
-                    "--out", data], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
-    subprocess.run([f"{bin_dir}/gaitcast", "train", "--data", data, "--out", model], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
-    return model
 
 
 def run_case(args, model, work, domain, subjects, rate, transports, workers):
@@ -59,7 +43,7 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
         logs[name] = open(os.path.join(work, f"{name}-{domain}.log"), "w")
         if args.nice:  # the other users' processes keep running; this only weighs the scheduler
             cmd = ["nice", "-n", str(args.nice)] + cmd
-        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
+        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=loopback_env())
 
     start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
     start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common)
@@ -71,7 +55,7 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
     probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
                               str(args.warmup + 0.5), "--duration", str(args.duration), "--decimation",
                               str(int(round(rate / 100))), "--transports", transports],
-                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env())
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
     time.sleep(args.warmup + 0.5)
     cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()

@@ -29,15 +29,8 @@ import sys
 import tempfile
 import time
 
-UNSAFE_ENV = ("GAITCAST_DDS_PROFILE", "GAITCAST_DDS_DOMAIN", "GAITCAST_DDS_TRANSPORTS",
-              "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER")
-
-
-def env():
-    e = dict(os.environ)
-    for k in UNSAFE_ENV:
-        e.pop(k, None)
-    return e
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from gaitcast_loopback import loopback_env, make_model  # noqa: E402
 
 
 def rss_kib(pid):
@@ -49,16 +42,6 @@ def rss_kib(pid):
     except OSError:
         return None
     return None
-
-
-def make_model(bin_dir, work):
-    data = os.path.join(work, "synth")
-    model = os.path.join(work, "model.json")
-    subprocess.run([f"{bin_dir}/gaitcast", "synth", "--subjects", "8", "--duration", "60", "--seed", "3",
-                    "--out", data], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
-    subprocess.run([f"{bin_dir}/gaitcast", "train", "--data", data, "--out", model], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env())
-    return model
 
 
 def main():
@@ -104,7 +87,7 @@ def main():
     def start(name, cmd):
         cmd = (realtime or niced) + cmd
         logs[name] = open(os.path.join(work, f"{name}.log"), "w")
-        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=env())
+        procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=loopback_env())
 
     total = args.warmup + args.duration
     extra = {"prediction": [], "estimator": [], "bridge": []}
@@ -124,7 +107,7 @@ def main():
                                "--rate", str(args.client_rate), "--subjects", str(args.subjects),
                                "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,
                                "--period-ms", "10", "--decimation", str(max(1, args.rate // 100))],
-                              stdout=subprocess.PIPE, stderr=open(os.path.join(work, "client.log"), "w"), env=env())
+                              stdout=subprocess.PIPE, stderr=open(os.path.join(work, "client.log"), "w"), env=loopback_env())
     t0 = time.monotonic()
     rss = {n: [] for n in procs}  # (seconds since start, KiB)
     next_sample = args.warmup
