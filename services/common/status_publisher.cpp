@@ -63,4 +63,25 @@ void StatusPublisher::publish(const StatusReport& r, const ReasonCounters& reaso
   writer_.write(sample_);
 }
 
+nlohmann::json status_to_json(const msg::ServiceStatus& s) {
+  nlohmann::json j;
+  j["health"] = static_cast<int>(s.health());
+  j["detail"] = s.detail().to_string();
+  j["subjects"] = s.subjects();
+  j["received"] = s.received();
+  j["rejected"] = s.rejected();
+  j["rejected_by_reason"] = nlohmann::json::object();
+  for (const auto& r : s.rejected_by_reason()) j["rejected_by_reason"][r.reason().to_string()] = r.count();
+  j["dropped"] = s.dropped();
+  j["gaps"] = s.gaps();
+  j["missing"] = s.missing();
+  j["decimated"] = s.decimated();
+  j["overruns"] = s.overruns();
+  j["published"] = s.published();
+  j["latency_p50_us"] = static_cast<double>(s.latency_p50_ns()) * 1e-3;
+  j["latency_p99_us"] = static_cast<double>(s.latency_p99_ns()) * 1e-3;
+  j["latency_max_us"] = static_cast<double>(s.latency_max_ns()) * 1e-3;
+  return j;
+}
+
 }  // namespace gaitcast::svc

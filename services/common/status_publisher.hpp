@@ -9,6 +9,7 @@
 #include <string>
 
 #include <gaitcastPubSubTypes.h>
+#include <nlohmann/json.hpp>
 
 #include "common/latency_stats.hpp"
 #include "common/reject_reason.hpp"
@@ -48,5 +49,10 @@ class StatusPublisher {
   msg::ServiceStatus sample_;
   std::int64_t start_mono_ns_;
 };
+
+/// A received ServiceStatus as JSON, for tools that report what the services said (the
+/// benchmark probe, the soak client): health, detail, every counter, the reject reasons and
+/// the latency summary in microseconds.
+nlohmann::json status_to_json(const msg::ServiceStatus& s);
 
 }  // namespace gaitcast::svc

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/clock.hpp"
+#include "common/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/topic_names.hpp"
 #include "runtime/fastdds_log.hpp"
@@ -98,22 +99,7 @@ int run(int argc, char** argv) {
       e2e.push_back(now - e.joint_publish_mono_ns());
     });
     dds::Reader<msg::ServiceStatusPubSubType> status_reader(ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
-      nlohmann::json j;
-      j["health"] = static_cast<int>(s.health());
-      j["detail"] = s.detail().to_string();
-      j["subjects"] = s.subjects();
-      j["received"] = s.received();
-      j["rejected"] = s.rejected();
-      for (const auto& r : s.rejected_by_reason()) j["rejected_by_reason"][r.reason().to_string()] = r.count();
-      j["dropped"] = s.dropped();
-      j["gaps"] = s.gaps();
-      j["missing"] = s.missing();
-      j["decimated"] = s.decimated();
-      j["overruns"] = s.overruns();
-      j["published"] = s.published();
-      j["latency_p50_us"] = static_cast<double>(s.latency_p50_ns()) * 1e-3;
-      j["latency_p99_us"] = static_cast<double>(s.latency_p99_ns()) * 1e-3;
-      j["latency_max_us"] = static_cast<double>(s.latency_max_ns()) * 1e-3;
+      nlohmann::json j = svc::status_to_json(s);
       std::lock_guard<std::mutex> lock(mutex);
       statuses[s.service().to_string() + "/" + s.instance().to_string()] = j;
     });
