@@ -9,17 +9,16 @@ a networked profile is removed). While it runs, samples the RSS of each service 
 --rss-period seconds. At the end: prints a markdown report and a JSON line, and fails (exit 1)
 unless
   - every service is still running and exits 0 on SIGTERM,
-  - no step was missed: every JointState got its state, none later than one period after it,
-    except where a host stall (the machine not running a SCHED_FIFO 99 probe thread pinned to a
-    CPU: hypervisor or kernel, nothing a process can prevent) accounts for the delay or the
-    skipped samples; those are reported,
+  - no step was missed: every JointState got its state, and at most --late-budget of them
+    (default none) later than one period after it; a host stall (the machine not running a
+    SCHED_FIFO 99 probe thread pinned to a CPU: hypervisor or kernel, nothing a process can
+    prevent) that accounts for a delay or for skipped samples excuses them, and is reported,
   - no sample was lost on the reliable topics (gait_state and gait_events seq numbers, and no
     horizon request went unanswered within --timeout-ms),
   - memory is flat: RSS at the end minus RSS after the warm-up <= max(--rss-slack-mib,
     --rss-slack-pct of the start) for each service.
 
-  tests/reliability/soak.py --build build --duration 120           # CI (about 2.3 minutes)
-  tests/reliability/soak.py --build build --duration 3600          # by hand
+  tests/reliability/soak.py --build build --duration 3600          # by hand; .ci/run has CI's options
 """
 import argparse
 import json
@@ -65,10 +64,16 @@ def main():
     p.add_argument("--nice", type=int, default=0,
                    help="run the services and the client at this nice value (as tests/bench/service_bench.py "
                         "--nice; e.g. -15 on a host shared with other load)")
+    p.add_argument("--client-nice", type=int, default=None,
+                   help="nice value of the client (default: --nice); the clients stand for controllers, "
+                        "which on a shared CPU should not outrank the estimator")
     p.add_argument("--rt-priority", type=int, default=0,
                    help="run the three services SCHED_FIFO at this priority (chrt -f; 1-99, root), as an "
                         "exoskeleton deployment would (deploy/systemd: CPUSchedulingPolicy=fifo); the client "
                         "stays at --nice")
+    p.add_argument("--late-budget", type=float, default=0.0,
+                   help="fraction of the steps that may be later than one period without a host stall "
+                        "(default 0: none); never-estimated steps are never allowed")
     p.add_argument("--rss-period", type=float, default=5.0)
     p.add_argument("--rss-slack-mib", type=float, default=4.0)
     p.add_argument("--rss-slack-pct", type=float, default=5.0)
@@ -102,12 +107,21 @@ def main():
     time.sleep(1.0)
     start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(args.subjects), "--rate", str(args.rate),
                      "--duration", str(total + 15), "--set", "bridge.wait_for_readers=1"] + common + extra["bridge"])
-    client = subprocess.Popen(niced + [args.client or f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
-                               str(args.warmup), "--duration", str(args.duration), "--clients", str(args.clients),
-                               "--rate", str(args.client_rate), "--subjects", str(args.subjects),
-                               "--timeout-ms", str(args.timeout_ms), "--transports", args.transports,
-                               "--period-ms", "10", "--decimation", str(max(1, args.rate // 100))],
-                              stdout=subprocess.PIPE, stderr=open(os.path.join(work, "client.log"), "w"), env=loopback_env())
+    # Two client processes: the monitor (loss and missed-step accounting, host stall probe) at
+    # the services' priority, and the load (the horizon clients) at --client-nice, so the
+    # load cannot starve the measurement.
+    client_nice = args.nice if args.client_nice is None else args.client_nice
+    client_cmd = [args.client or f"{b}/gaitcast-soak-client", "--domain", str(args.domain), "--warmup",
+                  str(args.warmup), "--duration", str(args.duration), "--rate", str(args.client_rate),
+                  "--subjects", str(args.subjects), "--timeout-ms", str(args.timeout_ms), "--transports",
+                  args.transports, "--period-ms", "10", "--decimation", str(max(1, args.rate // 100))]
+
+    def start_client(name, nice, extra_args):
+        return subprocess.Popen((["nice", "-n", str(nice)] if nice else []) + client_cmd + extra_args,
+                                stdout=subprocess.PIPE, stderr=open(os.path.join(work, f"{name}.log"), "w"),
+                                env=loopback_env())
+    client = start_client("monitor", args.nice, ["--clients", "0"])
+    load = start_client("load", client_nice, ["--clients", str(args.clients), "--no-monitor"])
     t0 = time.monotonic()
     rss = {n: [] for n in procs}  # (seconds since start, KiB)
     next_sample = args.warmup
@@ -121,6 +135,7 @@ def main():
             next_sample += args.rss_period
         time.sleep(0.2)
     out = client.stdout.read()
+    load_out = load.communicate(timeout=60)[0]
     for n, proc in procs.items():  # one last sample at the end of the measured time
         r = rss_kib(proc.pid)
         if r is not None:
@@ -138,9 +153,13 @@ def main():
         f.close()
     try:
         r = json.loads(out)
+        lr = json.loads(load_out)
     except json.JSONDecodeError:
-        print(f"soak client failed (exit {client.returncode}); logs in {work}")
+        print(f"soak client failed (monitor exit {client.returncode}, load exit {load.returncode}); logs in {work}")
         return 1
+    for k in ("clients", "requests_sent", "replies_ok", "replies_stale", "replies_other", "request_timeouts",
+              "send_failed", "client_behind_rate", "request_rate_hz", "rtt_p50_us", "rtt_p99_us", "rtt_max_us"):
+        r[k] = lr[k]
 
     failures = []
     for n, ok in running.items():
@@ -152,9 +171,13 @@ def main():
     # A late state the host stall probe accounts for (the hypervisor did not run the vCPU) is
     # reported, not failed: nothing the services do can prevent it (soak_client.cpp).
     missed = r["never_unexplained"] + r["late_unexplained"]
-    if missed:
-        failures.append(f"missed steps {missed} without a host stall ({r['late_unexplained']} late + "
-                        f"{r['never_unexplained']} never estimated)")
+    steps = max(1, r["states_received"] - r["bridged_states"])
+    late_allowed = int(args.late_budget * steps)
+    if r["never_unexplained"]:
+        failures.append(f"{r['never_unexplained']} steps never estimated without a host stall")
+    if r["late_unexplained"] > late_allowed:
+        failures.append(f"{r['late_unexplained']} steps later than one period without a host stall "
+                        f"(budget {late_allowed} = {args.late_budget:g} of {steps})")
     if r["stall_probe_realtime_threads"] < r["stall_probe_cpus"] and (r["late_steps"] or r["never_estimated"]):
         failures.append("the host stall probe did not get SCHED_FIFO on every CPU (not root?): late states "
                         "cannot be told from service stalls")
@@ -180,7 +203,7 @@ def main():
 
     print(f"# gaitcast soak: {args.subjects} subjects at {args.rate} Hz, {args.clients} clients at "
           f"{args.client_rate:g} Hz, {args.duration:g} s measured after {args.warmup:g} s ({args.transports}, "
-          f"nice {args.nice}, SCHED_FIFO {args.rt_priority or 'off'}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
+          f"nice {args.nice} (client {args.nice if args.client_nice is None else args.client_nice}), SCHED_FIFO {args.rt_priority or 'off'}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
     print("command: " + " ".join(sys.argv) + "\n")
     print("| service | RSS start MiB (t s) | RSS end MiB (t s) | peak MiB | end - start MiB |")
     print("|---|---|---|---|---|")
@@ -192,6 +215,7 @@ def main():
           f"stall ({r['late_unexplained']} later than one period, {r['never_unexplained']} never estimated); in all "
           f"{r['late_steps']} later than one period ({r['late_explained_by_host_stalls']} during host stalls) and "
           f"{r['never_estimated']} never estimated ({r['never_explained_by_host_stalls']} during host stalls); "
+          + (f"the latest {r['late_worst_ms']:.1f} ms after its JointState; " if r["late_steps"] else "") +
           f"{r['unlocked_states']} unlocked, {r['bridged_states']} bridged")
     print(f"- host stall probe (SCHED_FIFO 99 on {r['stall_probe_realtime_threads']}/{r['stall_probe_cpus']} CPUs): "
           f"{r['host_stalls']} wake-ups more than {r['stall_threshold_ms']:g} ms late, worst "

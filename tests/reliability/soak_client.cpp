@@ -27,6 +27,7 @@
 #include <sched.h>
 #include <time.h>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/clock.hpp"
+#include "common/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/topic_names.hpp"
@@ -84,8 +86,9 @@ struct Skip {
 // Host stalls seen by SCHED_FIFO 99 threads, one pinned to each CPU (see the file comment).
 class StallProbe {
  public:
-  explicit StallProbe(std::int64_t threshold_ns) : threshold_ns_(threshold_ns) {
+  StallProbe(std::int64_t threshold_ns, bool enabled) : threshold_ns_(threshold_ns) {
     cpus_ = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (!enabled) return;
     for (int cpu = 0; cpu < cpus_; ++cpu) threads_.emplace_back([this, cpu] { run(static_cast<unsigned>(cpu)); });
   }
   ~StallProbe() { stop(); }
@@ -192,6 +195,10 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
   double stall_ms = 2.0;
+  bool monitor = true;
+  app.add_flag("!--no-monitor", monitor,
+               "Only the horizon clients: no gait_state/gait_events accounting and no stall probe (soak.py runs "
+               "the monitor as a second instance at the services' priority, so the clients' load cannot starve it)");
   app.add_option("--stall-ms", stall_ms, "A probe wake-up later than this is a host stall")->check(CLI::Range(0.1, 100.0));
   CLI11_PARSE(app, argc, argv);
   runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
@@ -211,13 +218,13 @@ int run(int argc, char** argv) {
   std::vector<ClientStats> client_stats(static_cast<std::size_t>(clients));
   std::vector<Interval> late_intervals;
   std::vector<Skip> skips;
-  StallProbe probe(static_cast<std::int64_t>(stall_ms * 1e6));
+  StallProbe probe(static_cast<std::int64_t>(stall_ms * 1e6), monitor);
   {
-    auto monitor = participant(domain, "gaitcast-soak-monitor", shm);
-    dds::Topic<msg::GaitStatePubSubType> st(monitor, dds::kGaitStateTopic);
-    dds::Topic<msg::GaitEventsPubSubType> ev(monitor, dds::kGaitEventsTopic);
-    dds::Topic<msg::ServiceStatusPubSubType> ss(monitor, dds::kServiceStatusTopic);
-    dds::Reader<msg::GaitStatePubSubType> states(st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
+    auto observer = participant(domain, monitor ? "gaitcast-soak-monitor" : "gaitcast-soak-load", shm);
+    dds::Topic<msg::GaitStatePubSubType> st(observer, dds::kGaitStateTopic);
+    dds::Topic<msg::GaitEventsPubSubType> ev(observer, dds::kGaitEventsTopic);
+    dds::Topic<msg::ServiceStatusPubSubType> ss(observer, dds::kServiceStatusTopic);
+    auto on_state = [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       SubjectStats& sub = per_subject[s.subject_id().to_string()];
       if (!measuring) {  // keep the seq so the first measured one is compared with it
@@ -248,8 +255,8 @@ int run(int argc, char** argv) {
         sub.last_joint_seq = s.joint_seq();
         sub.last_joint_publish_ns = s.joint_publish_mono_ns();
       }
-    });
-    dds::Reader<msg::GaitEventsPubSubType> events(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
+    };
+    auto on_events = [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
       std::lock_guard<std::mutex> lock(mutex);
       SubjectStats& sub = per_subject[e.subject_id().to_string()];
       if (!measuring) {
@@ -257,19 +264,15 @@ int run(int argc, char** argv) {
         return;
       }
       sub.events.add(e.seq());
-    });
+    };
+    std::optional<dds::Reader<msg::GaitStatePubSubType>> states;
+    std::optional<dds::Reader<msg::GaitEventsPubSubType>> events;
+    if (monitor) {
+      states.emplace(st, dds::StreamKind::kEstimate, on_state);
+      events.emplace(ev, dds::StreamKind::kEstimate, on_events);
+    }
     dds::Reader<msg::ServiceStatusPubSubType> status(ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
-      nlohmann::json j;
-      j["received"] = s.received();
-      j["rejected"] = s.rejected();
-      for (const auto& r : s.rejected_by_reason()) j["rejected_by_reason"][r.reason().to_string()] = r.count();
-      j["dropped"] = s.dropped();
-      j["gaps"] = s.gaps();
-      j["missing"] = s.missing();
-      j["overruns"] = s.overruns();
-      j["published"] = s.published();
-      j["subjects"] = s.subjects();
-      j["detail"] = s.detail().to_string();
+      nlohmann::json j = svc::status_to_json(s);
       std::lock_guard<std::mutex> lock(mutex);
       statuses[s.service().to_string() + "/" + s.instance().to_string()] = j;
     });
@@ -373,6 +376,9 @@ int run(int argc, char** argv) {
     const std::int64_t stalled = stalled_within(sk.between, stalls);
     if (stalled >= static_cast<std::int64_t>(sk.steps) * period_ns) never_explained += sk.steps;
   }
+  std::int64_t worst_late = 0;
+  for (const auto& iv : late_intervals) worst_late = std::max(worst_late, iv.end - iv.begin);
+  out["late_worst_ms"] = static_cast<double>(worst_late) * 1e-6;
   out["late_explained_by_host_stalls"] = explained;
   out["late_unexplained"] = late - explained;
   out["never_explained_by_host_stalls"] = never_explained;
