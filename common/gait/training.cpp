@@ -176,15 +176,17 @@ GaitModel train_model(const Dataset& data, const TrainingConfig& cfg, TrainingRe
   // Back to full-size weighted H_s,w, b_s,w, then unweight the event rows (eq. 7).
   Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(3 * d + 3, m);
   Eigen::VectorXd bs = Eigen::VectorXd::Zero(3 * d + 3);
+  // m = 0 (the mean-only model): H has no columns and no storage, and Eigen's row() of such a
+  // matrix offsets a null pointer (undefined behaviour, found by UBSan): copy rows only when m > 0.
   for (std::size_t k = 0; k < keep.size(); ++k) {
-    Hs.row(keep[k]) = pp.H.row(static_cast<Eigen::Index>(k));
+    if (m > 0) Hs.row(keep[k]) = pp.H.row(static_cast<Eigen::Index>(k));
     bs(keep[k]) = pp.mean(static_cast<Eigen::Index>(k));
   }
   Eigen::MatrixXd event_H(kModelEvents, m);
   Eigen::Vector3d event_b;
   for (int e = 0; e < kModelEvents; ++e) {
     const double w = cfg.event_weight[static_cast<std::size_t>(e)];
-    event_H.row(e) = Hs.row(3 * d + e) / w;
+    if (m > 0) event_H.row(e) = Hs.row(3 * d + e) / w;
     event_b(e) = bs(3 * d + e) / w;
   }
 
