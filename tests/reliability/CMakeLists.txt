@@ -12,6 +12,7 @@ if(GAITCAST_SOAK)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME soak
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py --build ${CMAKE_BINARY_DIR}
-            --duration ${GAITCAST_SOAK_SECONDS} --domain 231 --transports udp+shm --nice -15)
+            --duration ${GAITCAST_SOAK_SECONDS} --domain 231 --subjects 30 --transports udp+shm --nice -15
+            --client-nice 0)
   set_tests_properties(soak PROPERTIES LABELS soak RUN_SERIAL TRUE TIMEOUT 900)
 endif()
