@@ -23,8 +23,13 @@ option(GAITCAST_BUILD_TESTS "Build tests and benchmarks" ON)
 option(GAITCAST_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# UBSan stops at the first report, except pointer-overflow, which instead goes through the
+# runtime suppressions (tests/sanitizers/ubsan.supp, UBSAN_OPTIONS halt_on_error=1 still stops
+# on anything not suppressed): Eigen 3.4's Block of an empty matrix offsets its null data
+# pointer inside Eigen's headers (the mean-only model, m = 0, has zero-column matrices).
+set(GAITCAST_UBSAN_FLAGS -fno-sanitize-recover=undefined -fsanitize-recover=pointer-overflow)
 if(GAITCAST_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer ${GAITCAST_UBSAN_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 elseif(GAITCAST_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
@@ -40,7 +45,7 @@ if(GAITCAST_FUZZ)
     message(FATAL_ERROR "GAITCAST_FUZZ already builds with ASan+UBSan: leave GAITCAST_SANITIZE at none")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      ${GAITCAST_UBSAN_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 

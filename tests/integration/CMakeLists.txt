@@ -15,9 +15,12 @@ function(gaitcast_add_dds_test name)
   target_link_libraries(${name} PRIVATE gaitcast_dds_test_support gaitcast_dds gaitcast_runtime
                                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE GAITCAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  # Label dds-integration (one label: gtest_discover_tests cannot pass a list; ctest -L is a
+  # regex, so -L dds still selects these): they need only the DDS and runtime libraries (no
+  # math core), which is what the CI's ThreadSanitizer run builds (deploy/test-sanitizers tsan-core).
   # DDS tests must not hang CI: discovery normally takes < 1 s, every wait in them is bounded.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 60 LABELS dds ENVIRONMENT "${dds_test_env}")
+                       PROPERTIES TIMEOUT 60 LABELS dds-integration ENVIRONMENT "${dds_test_env}")
 endfunction()
 
 gaitcast_add_dds_test(test_dds_roundtrip)

@@ -110,7 +110,12 @@ TEST(Restart, SharedMemoryFilesOfAKilledServiceAreRemovedAtRestartAndACleanStopL
     const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
     EXPECT_TRUE(reused || !std::filesystem::exists(f)) << f << " of the killed process is still there";
   }
-  EXPECT_NE(second->log().find("stale Fast DDS shared-memory"), std::string::npos) << second->log();
+  // The service logs the clean-up before its participant exists, but the launcher reads the
+  // log through a pipe, which can lag behind the shm files appearing (seen under ASan): wait
+  // for the line. Another test's service starting at the same moment may have removed the
+  // stale files first (the clean-up takes any stale set); then they are gone, which is checked.
+  const bool said = wait_until([&] { return second->log().find("stale Fast DDS shared-memory") != std::string::npos; }, 3s);
+  EXPECT_TRUE(said || !any_exists(files)) << second->log();
   second->signal(SIGTERM);
   EXPECT_EQ(second->wait(10s), std::optional<int>(0)) << second->log();
   EXPECT_FALSE(any_exists(now_used)) << "a clean stop deletes every entity and its /dev/shm files";
