@@ -1,6 +1,7 @@
 // Sharding by subject: two estimator processes split three subjects by content filter (a list
 // of ids and a LIKE pattern); every subject is estimated by exactly one shard, and a shard
-// receives only its own subjects' samples (writer-side filtering).
+// processes only its own subjects' samples (the id filter drops the others on receipt,
+// common/dds/id_filter.hpp).
 #include <gtest/gtest.h>
 
 #include <set>
