@@ -6,6 +6,17 @@
 
 namespace gaitcast::bridge {
 
+Eigen::Index whole_strides_end(const Eigen::VectorXd& phase) {
+  // The last sample i whose phase has passed one more whole stride since sample 0 than the
+  // sample before it: sample i then sits at (almost) the same phase as sample 0.
+  if (phase.size() < 2 || !std::isfinite(phase(0))) return phase.size();
+  const double start = phase(0);
+  for (Eigen::Index i = phase.size() - 1; i > 0; --i) {
+    if (std::floor(phase(i) - start) > std::floor(phase(i - 1) - start)) return i;
+  }
+  return phase.size();  // shorter than one stride: loop as generated
+}
+
 SyntheticSource::SyntheticSource(const SynthSubject& subject, const SynthConfig& config,
                                  bool exact_velocity, bool loop)
     : loop_(loop) {
@@ -15,6 +26,18 @@ SyntheticSource::SyntheticSource(const SynthSubject& subject, const SynthConfig&
     velocity_ = std::move(st.truth.velocity);
     for (Eigen::Index i = 0; i < velocity_.rows(); ++i) {
       if (st.truth.dropped[static_cast<std::size_t>(i)]) velocity_.row(i).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  if (loop) {
+    // Loop after a whole number of strides, so the gait phase runs on across the wrap. Cut
+    // anywhere, the wrap was a phase jump that made every subject re-initialize at the same
+    // instant (the soak's 120 s runs: 66 re-initializations of 20 subjects and states up to
+    // 58 ms late at the wrap, against 12, all at start-up, in 60 s runs).
+    const Eigen::VectorXd& phase = st.truth.phase_l;
+    const Eigen::Index cut = whole_strides_end(phase);
+    if (cut > 1) {
+      angles_.conservativeResize(cut, Eigen::NoChange);
+      if (velocity_.rows() > 0) velocity_.conservativeResize(cut, Eigen::NoChange);
     }
   }
   info_.subject_id = subject.subject_id;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file synthetic_source.hpp
 /// @brief A synthetic virtual subject (common/data/synth.hpp), generated once at start-up at
-/// the bridge's rate (divided by the speed factor) and played sample by sample, looping.
+/// the bridge's rate (divided by the speed factor) and played sample by sample, looping after
+/// a whole number of strides.
 ///
 /// velocity "differentiate" (default) publishes noisy angles only, like an encoder, and the
 /// bridge differentiates them; "exact" also passes the generator's noise-free velocities
@@ -11,6 +12,11 @@
 #include "encoder_bridge/joint_source.hpp"
 
 namespace gaitcast::bridge {
+
+/// Where a looping walk should end: the first sample after the last whole number of strides
+/// since sample 0 (by the unwrapped phase), so that playing it again from sample 0 continues
+/// the gait phase. phase.size() when the walk is shorter than one stride.
+Eigen::Index whole_strides_end(const Eigen::VectorXd& phase);
 
 class SyntheticSource final : public JointSource {
  public:

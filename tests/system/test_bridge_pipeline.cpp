@@ -119,5 +119,40 @@ TEST(BridgePipeline, AMissingReadingInvalidatesTheChannelUntilItsFilterSettled) 
   EXPECT_EQ(invalid_after_dropout, dropouts) << "the first sample after each dropout is still settling";
 }
 
+TEST(BridgePipeline, WholeStridesEndIsTheFirstSampleOfTheLastWholeStride) {
+  Eigen::VectorXd phase(1056);  // 0.3 strides, then 1 stride per 100 samples
+  for (Eigen::Index i = 0; i < phase.size(); ++i) phase(i) = 0.3 + static_cast<double>(i) / 100.0;
+  EXPECT_EQ(whole_strides_end(phase), 1000);  // phase 10.3: ten whole strides after sample 0
+  Eigen::VectorXd short_walk = phase.head(50);
+  EXPECT_EQ(whole_strides_end(short_walk), 50);
+}
+
+// A looping synthetic subject wraps after whole strides: the jump from the last sample back to
+// the first is no bigger than the walk's ordinary sample-to-sample changes (before, the wrap was
+// at an arbitrary phase and every subject re-initialized there).
+TEST(BridgePipeline, ALoopingSyntheticWalkWrapsWithoutAPhaseJump) {
+  const SynthConfig cfg = clean(100.0, 20.0);
+  const SynthSubject subject = random_subject("w1", 5);
+  const SynthTrial st = synthesize_walk(subject, cfg);
+  const Eigen::Index cut = whole_strides_end(st.truth.phase_l);
+  ASSERT_LT(cut, st.trial.samples());
+  ASSERT_GT(cut, st.trial.samples() - 200) << "cut within the last stride or two";
+  SyntheticSource source(subject, cfg, true, true);
+  RawReading first, last, wrapped, a, b;
+  ASSERT_TRUE(source.read(0, first));
+  ASSERT_TRUE(source.read(static_cast<std::uint64_t>(cut - 1), last));
+  ASSERT_TRUE(source.read(static_cast<std::uint64_t>(cut), wrapped));
+  EXPECT_EQ(wrapped.angle_rad, first.angle_rad) << "sample `cut` is sample 0 again";
+  double largest_step = 0.0;
+  for (std::uint64_t t = 1; t < static_cast<std::uint64_t>(cut); ++t) {
+    ASSERT_TRUE(source.read(t - 1, a));
+    ASSERT_TRUE(source.read(t, b));
+    for (int c = 0; c < 6; ++c) largest_step = std::max(largest_step, std::abs(b.velocity_rad_s[c] - a.velocity_rad_s[c]));
+  }
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_LT(std::abs(first.velocity_rad_s[c] - last.velocity_rad_s[c]), 2.0 * largest_step) << "channel " << c;
+  }
+}
+
 }  // namespace
 }  // namespace gaitcast::bridge

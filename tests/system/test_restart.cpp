@@ -104,12 +104,24 @@ TEST(Restart, SharedMemoryFilesOfAKilledServiceAreRemovedAtRestartAndACleanStopL
   ASSERT_TRUE(any_exists(files)) << "a killed Fast DDS process leaves its shared-memory files";
 
   auto second = launch.prediction(shm);
-  std::vector<std::string> now_used;
-  ASSERT_TRUE(wait_until([&] { now_used = shm_files_of(second->pid()); return now_used.size() >= 3; }, 10s));
-  for (const auto& f : files) {
-    const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
-    EXPECT_TRUE(reused || !std::filesystem::exists(f)) << f << " of the killed process is still there";
-  }
+  // Each file of the killed process is gone, or the new process uses it again (Fast DDS takes
+  // the lowest free port, so the new one may re-create a removed port file a moment after its
+  // first files appear): wait until every one is settled either way.
+  std::vector<std::string> now_used, stale;
+  const bool settled = wait_until(
+      [&] {
+        now_used = shm_files_of(second->pid());
+        stale.clear();
+        for (const auto& f : files) {
+          const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
+          if (!reused && std::filesystem::exists(f)) stale.push_back(f);
+        }
+        return now_used.size() >= 3 && stale.empty();
+      },
+      10s);
+  EXPECT_TRUE(settled) << "still there: " << (stale.empty() ? std::string("(none; the new process has < 3 files)") : stale.front())
+                       << (stale.size() > 1 ? " and others" : "") << "\n" << second->log();
+  ASSERT_GE(now_used.size(), 3u) << second->log();
   // The service logs the clean-up before its participant exists, but the launcher reads the
   // log through a pipe, which can lag behind the shm files appearing (seen under ASan): wait
   // for the line. Another test's service starting at the same moment may have removed the
