@@ -39,7 +39,7 @@ gaitcast_add_system_test(test_config)
 gaitcast_add_system_test(test_file_trust)
 # Sensor faults end to end with recovery against the truth (issue 7 item 1): domains 210-217.
 gaitcast_add_system_test(test_sensor_faults)
-# kill -9 of the bridge / prediction service, /dev/shm of each service (issue 7 item 2): 206-209.
+# kill -9 of the bridge / prediction service, /dev/shm of each service (issue 7 item 2): 204, 206-209 (on a private /dev/shm each).
 gaitcast_add_system_test(test_crashes)
 # In-process, no DDS: the bridge's sources and pipeline.
 add_executable(test_bridge_pipeline test_bridge_pipeline.cpp)

@@ -1,8 +1,10 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -125,6 +127,19 @@ std::vector<std::string> shm_files_of(pid_t pid) {
     if (!link_ec && target.rfind(prefix, 0) == 0) files.insert(target);
   }
   return {files.begin(), files.end()};
+}
+
+std::string use_private_dev_shm() {
+  // The namespace is the calling thread's (unshare implies CLONE_FS); posix_spawn from this
+  // thread passes it on. Mounts are made private first so the tmpfs never propagates back.
+  if (::unshare(CLONE_NEWNS) != 0) return std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
+  if (::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) {
+    return std::string("making mounts private: ") + std::strerror(errno);
+  }
+  if (::mount("gaitcast-test-shm", "/dev/shm", "tmpfs", MS_NOSUID | MS_NODEV, "mode=1777,size=512m") != 0) {
+    return std::string("mounting a tmpfs on /dev/shm: ") + std::strerror(errno);
+  }
+  return {};
 }
 
 }  // namespace gaitcast::system_test

@@ -47,5 +47,11 @@ int run_to_completion(const std::string& program, const std::vector<std::string>
 std::string read_file(const std::string& path);
 /// /dev/shm/fastrtps_* files the process has open or mapped.
 std::vector<std::string> shm_files_of(pid_t pid);
+/// Gives the calling thread, and every process it starts afterwards, a /dev/shm of its own (a
+/// new mount namespace with an empty tmpfs there). For tests about /dev/shm itself: every
+/// service removes any dead process's Fast DDS files at start, so a service of a test running
+/// in parallel would otherwise clean up (or leave) files this test is watching. Needs root or
+/// CAP_SYS_ADMIN; returns an empty string on success, else why it could not.
+std::string use_private_dev_shm();
 
 }  // namespace gaitcast::system_test

@@ -4,8 +4,8 @@
 // after a restart of the killed service the pipeline answers REPLY_OK again, locked, and the
 // times are printed ("CRASH ...") and recorded. The estimator's own kill -9 and restart is
 // tests/system/test_restart.cpp. /dev/shm: for each of the three services, the files of a
-// killed instance are removed when it restarts, and a clean stop leaves none (the prediction
-// service's case is also in test_restart.cpp). Domains 206-209 (system_support.hpp).
+// killed instance are removed when it restarts, and a clean stop leaves none. Domains 204 and
+// 206-209 (system_support.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -128,9 +128,13 @@ bool any_exists(const std::vector<std::string>& files) {
   return std::any_of(files.begin(), files.end(), [](const std::string& f) { return std::filesystem::exists(f); });
 }
 
-// Alone on its domain (see test_restart.cpp: Fast DDS 2.9 senders re-create a dead listener's
-// port file). One TEST per service so each has its own domain.
+// Alone on its domain (Fast DDS 2.9 senders re-create a dead listener's port file; see
+// docs/services.md) and on its own /dev/shm (any service starting in a parallel test would
+// remove the killed process's files too, before this test looks). One TEST per service so
+// each has its own domain.
 void shm_kill_restart_clean_stop(int domain, const std::string& service) {
+  const std::string why = use_private_dev_shm();
+  if (!why.empty()) GTEST_SKIP() << "needs a private /dev/shm (root or CAP_SYS_ADMIN): " << why;
   Launcher launch(domain, "shm-" + service);
   const std::vector<std::string> shm{"--set", "dds.transports=udp+shm"};
   auto start = [&](const std::string& log) {
@@ -166,12 +170,10 @@ void shm_kill_restart_clean_stop(int domain, const std::string& service) {
   EXPECT_TRUE(settled) << "still there: " << (stale.empty() ? std::string("(none; the new process has < 3 files)") : stale.front())
                        << (stale.size() > 1 ? " and others" : "") << "\n" << second->log();
   ASSERT_GE(now_used.size(), 3u) << second->log();
-  // The service logs the clean-up before its participant exists, but the launcher reads the
-  // log through a pipe, which can lag behind the shm files appearing (seen under ASan): wait
-  // for the line. Another test's service starting at the same moment may have removed the
-  // stale files first (the clean-up takes any stale set); then they are gone, which is checked.
+  // The service logs the clean-up before its participant exists, but the line can reach the
+  // log file after the new files appear (seen under ASan): wait for it.
   const bool said = wait_until([&] { return second->log().find("stale Fast DDS shared-memory") != std::string::npos; }, 3s);
-  EXPECT_TRUE(said || !any_exists(files)) << second->log();
+  EXPECT_TRUE(said) << second->log();
   second->signal(SIGTERM);
   EXPECT_EQ(second->wait(10s), std::optional<int>(0)) << second->log();
   EXPECT_FALSE(any_exists(now_used)) << "a clean stop of the " << service << " deletes its /dev/shm files";
@@ -184,6 +186,10 @@ TEST(Crashes, SharedMemoryOfAKilledEstimatorIsCleanedAtRestartAndACleanStopLeave
 
 TEST(Crashes, SharedMemoryOfAKilledBridgeIsCleanedAtRestartAndACleanStopLeavesNone) {
   shm_kill_restart_clean_stop(209, "bridge");
+}
+
+TEST(Crashes, SharedMemoryOfAKilledPredictionServiceIsCleanedAtRestartAndACleanStopLeavesNone) {
+  shm_kill_restart_clean_stop(204, "prediction");
 }
 
 }  // namespace

@@ -1,11 +1,9 @@
 // Crash and restart: SIGKILL the estimator mid-walk. The prediction service keeps running and
 // answers "estimate stale" (never old data as if fresh); the restarted estimator re-locks.
-// And with shared memory on: a killed service's /dev/shm files are removed when it restarts,
-// a clean stop leaves none.
+// The /dev/shm side of a kill and restart, for every service, is in test_crashes.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <thread>
 
 #include "common/clock.hpp"
@@ -13,13 +11,6 @@
 
 namespace gaitcast::system_test {
 namespace {
-
-bool any_exists(const std::vector<std::string>& files) {
-  for (const auto& f : files) {
-    if (std::filesystem::exists(f)) return true;
-  }
-  return false;
-}
 
 TEST(Restart, AKilledEstimatorRelocksAfterRestartWhilePredictionReportsStale) {
   const int domain = 201;
@@ -88,50 +79,6 @@ TEST(Restart, AKilledEstimatorRelocksAfterRestartWhilePredictionReportsStale) {
     (*p)->signal(SIGTERM);
     EXPECT_EQ((*p)->wait(10s), std::optional<int>(0)) << (*p)->log();
   }
-}
-
-// Alone on its domain, so no other participant sends to the killed one (Fast DDS 2.9 senders
-// re-create a dead listener's port file without a lock file; see docs/services.md).
-TEST(Restart, SharedMemoryFilesOfAKilledServiceAreRemovedAtRestartAndACleanStopLeavesNone) {
-  const int domain = 204;
-  Launcher launch(domain, "shm");
-  const std::vector<std::string> shm{"--set", "dds.transports=udp+shm"};
-  auto first = launch.prediction(shm);
-  std::vector<std::string> files;
-  ASSERT_TRUE(wait_until([&] { files = shm_files_of(first->pid()); return files.size() >= 3; }, 10s)) << first->log();
-  first->signal(SIGKILL);
-  ASSERT_EQ(first->wait(5s), std::optional<int>(128 + SIGKILL));
-  ASSERT_TRUE(any_exists(files)) << "a killed Fast DDS process leaves its shared-memory files";
-
-  auto second = launch.prediction(shm);
-  // Each file of the killed process is gone, or the new process uses it again (Fast DDS takes
-  // the lowest free port, so the new one may re-create a removed port file a moment after its
-  // first files appear): wait until every one is settled either way.
-  std::vector<std::string> now_used, stale;
-  const bool settled = wait_until(
-      [&] {
-        now_used = shm_files_of(second->pid());
-        stale.clear();
-        for (const auto& f : files) {
-          const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
-          if (!reused && std::filesystem::exists(f)) stale.push_back(f);
-        }
-        return now_used.size() >= 3 && stale.empty();
-      },
-      10s);
-  EXPECT_TRUE(settled) << "still there: " << (stale.empty() ? std::string("(none; the new process has < 3 files)") : stale.front())
-                       << (stale.size() > 1 ? " and others" : "") << "\n" << second->log();
-  ASSERT_GE(now_used.size(), 3u) << second->log();
-  // The service logs the clean-up before its participant exists, but the launcher reads the
-  // log through a pipe, which can lag behind the shm files appearing (seen under ASan): wait
-  // for the line. Another test's service starting at the same moment may have removed the
-  // stale files first (the clean-up takes any stale set); then they are gone, which is checked.
-  const bool said = wait_until([&] { return second->log().find("stale Fast DDS shared-memory") != std::string::npos; }, 3s);
-  EXPECT_TRUE(said || !any_exists(files)) << second->log();
-  second->signal(SIGTERM);
-  EXPECT_EQ(second->wait(10s), std::optional<int>(0)) << second->log();
-  EXPECT_FALSE(any_exists(now_used)) << "a clean stop deletes every entity and its /dev/shm files";
-  EXPECT_FALSE(any_exists(files));
 }
 
 }  // namespace
