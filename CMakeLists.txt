@@ -44,8 +44,11 @@ if(GAITCAST_FUZZ)
   if(NOT GAITCAST_SANITIZE STREQUAL "none")
     message(FATAL_ERROR "GAITCAST_FUZZ already builds with ASan+UBSan: leave GAITCAST_SANITIZE at none")
   endif()
+  # -gline-tables-only after RelWithDebInfo's -g (clang keeps the last): sanitizer reports
+  # still name file:line of every frame, and each file compiles 10-15 % faster (estimator.cpp:
+  # 15.6 s -> 13.1 s here; the ASan build is the longest stage of CI).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      ${GAITCAST_UBSAN_FLAGS})
+                      ${GAITCAST_UBSAN_FLAGS} -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
