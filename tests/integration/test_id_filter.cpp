@@ -154,18 +154,17 @@ TEST(IdFilterDds, FilteredReadersReceiveExactlyTheirSubjects) {
   Topic<msg::JointStatePubSubType> sub_topic(sub, "gaitcast/test/idfilter");
   std::mutex mutex;
   std::multiset<std::string> listed, matched;
+  auto collect_into = [&mutex](std::multiset<std::string>& ids) {
+    return [&mutex, &ids](msg::JointState&& s, const fdds::SampleInfo&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      ids.insert(s.subject_id().to_string());
+    };
+  };
   Reader<msg::JointStatePubSubType> by_list(
       sub_topic.filtered("gaitcast/test/idfilter/list", "subject_id = %0 OR subject_id = 'b2'", {"'a1'"}),
-      StreamKind::kEstimate, [&](msg::JointState&& s, const fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex);
-        listed.insert(s.subject_id().to_string());
-      });
-  Reader<msg::JointStatePubSubType> by_pattern(
-      sub_topic.filtered("gaitcast/test/idfilter/like", "subject_id LIKE 'c%'", {}), StreamKind::kEstimate,
-      [&](msg::JointState&& s, const fdds::SampleInfo&) {
-        std::lock_guard<std::mutex> lock(mutex);
-        matched.insert(s.subject_id().to_string());
-      });
+      StreamKind::kEstimate, collect_into(listed));
+  Reader<msg::JointStatePubSubType> by_pattern(sub_topic.filtered("gaitcast/test/idfilter/like", "subject_id LIKE 'c%'", {}),
+                                               StreamKind::kEstimate, collect_into(matched));
   Writer<msg::JointStatePubSubType> writer(pub_topic, StreamKind::kEstimate);
   ASSERT_TRUE(writer.wait_for_readers(2, 10s));
   const std::vector<std::string> ids{"a1", "a10", "b2", "c3", "cc4", "d5"};

@@ -32,6 +32,21 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from gaitcast_loopback import loopback_env, make_model  # noqa: E402
 
 
+def rss_slope(samples):
+    """Least-squares RSS growth (KiB per minute) over the second half of the samples: after
+    start-up allocations have settled, a leak shows as a steady slope, a plateau as ~0."""
+    half = samples[len(samples) // 2:]
+    if len(half) < 3:
+        return None
+    n = len(half)
+    mt = sum(t for t, _ in half) / n
+    mr = sum(r for _, r in half) / n
+    var = sum((t - mt) ** 2 for t, _ in half)
+    if var == 0:
+        return None
+    return 60.0 * sum((t - mt) * (r - mr) for t, r in half) / var
+
+
 def rss_kib(pid):
     try:
         with open(f"/proc/{pid}/status") as f:
@@ -199,16 +214,17 @@ def main():
         grew = end_kib - start_kib
         if grew > limit:
             failures.append(f"{n} RSS grew {grew / 1024:.1f} MiB (limit {limit / 1024:.1f} MiB)")
-        rows.append((n, start_kib, end_kib, peak, grew, samples[0][0], samples[-1][0]))
+        rows.append((n, start_kib, end_kib, peak, grew, samples[0][0], samples[-1][0], rss_slope(samples)))
 
     print(f"# gaitcast soak: {args.subjects} subjects at {args.rate} Hz, {args.clients} clients at "
           f"{args.client_rate:g} Hz, {args.duration:g} s measured after {args.warmup:g} s ({args.transports}, "
           f"nice {args.nice} (client {args.nice if args.client_nice is None else args.client_nice}), SCHED_FIFO {args.rt_priority or 'off'}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}); logs in {work}\n")
     print("command: " + " ".join(sys.argv) + "\n")
-    print("| service | RSS start MiB (t s) | RSS end MiB (t s) | peak MiB | end - start MiB |")
-    print("|---|---|---|---|---|")
-    for n, s, e, pk, g, ts, te in rows:
-        print(f"| {n} | {s / 1024:.1f} ({ts:g}) | {e / 1024:.1f} ({te:g}) | {pk / 1024:.1f} | {g / 1024:+.2f} |")
+    print("| service | RSS start MiB (t s) | RSS end MiB (t s) | peak MiB | end - start MiB | trend, 2nd half KiB/min |")
+    print("|---|---|---|---|---|---|")
+    for n, s, e, pk, g, ts, te, slope in rows:
+        trend = "n/a" if slope is None else f"{slope:+.1f}"
+        print(f"| {n} | {s / 1024:.1f} ({ts:g}) | {e / 1024:.1f} ({te:g}) | {pk / 1024:.1f} | {g / 1024:+.2f} | {trend} |")
     est = r["status"].get("estimator/main", {})
     print()
     print(f"- steps: {r['states_received'] - r['bridged_states']} states received, missed {missed} without a host "
@@ -231,7 +247,8 @@ def main():
     print(f"- exits: {exits}")
     print()
     summary = {"result": "FAIL" if failures else "PASS", "failures": failures, "client": r,
-               "rss_kib": {n: rss[n] for n in rss}, "exits": exits}
+               "rss_kib": {n: rss[n] for n in rss},
+               "rss_trend_kib_per_min": {row[0]: row[7] for row in rows}, "exits": exits}
     print("SOAK_JSON " + json.dumps(summary))
     if failures:
         print("FAIL: " + "; ".join(failures))
