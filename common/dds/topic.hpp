@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -45,10 +46,24 @@ struct TopicState {
 /// The generated type plus a count of payloads it could not deserialize. Fast DDS 2.9 drops
 /// such a sample inside take() (it only logs an error), so a reader never sees it: a foreign
 /// writer using our type name with another layout would otherwise go unnoticed.
+///
+/// And getKey made thread-safe. The generated getKey serializes the key into m_keyBuffer and
+/// hashes it with m_md5, both members of the one registered type object, and Fast DDS 2.9
+/// calls it before taking any lock (DataWriterImpl::create_new_change_with_params). Two
+/// threads writing a keyed type at once, as the estimator's workers do with GaitState, then
+/// get each other's or a mixed key hash: the sample goes out under a bogus instance, and the
+/// writer's keep-last history keeps every bogus instance (its key payload and up to `depth`
+/// samples) until the writer is deleted. Measured before this lock: 1.48 million wrong
+/// handles of 4 million calls from two threads in a tight loop, and the estimator's heap
+/// growing ~38 KiB/min with 10 subjects (docs/reliability.md, "Estimator memory").
 template <class P>
 class CountingType : public P {
  public:
   explicit CountingType(std::shared_ptr<std::atomic<std::uint64_t>> failures) : failures_(std::move(failures)) {}
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override {
+    std::lock_guard<std::mutex> lock(key_mutex_);
+    return P::getKey(data, handle, force_md5);
+  }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     bool ok = false;
     try {
@@ -62,6 +77,7 @@ class CountingType : public P {
 
  private:
   std::shared_ptr<std::atomic<std::uint64_t>> failures_;
+  std::mutex key_mutex_;
 };
 
 struct FilteredTopicState {

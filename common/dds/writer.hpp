@@ -7,8 +7,10 @@
 ///   dds::Writer<msg::JointStatePubSubType> writer(topic, dds::StreamKind::kSensor);
 ///   writer.write(sample);
 ///
-/// write() may be called from any one thread at a time per writer (Fast DDS serialises
-/// concurrent writes internally, but the counters are then only approximately ordered).
+/// write() may be called from several threads at once (the estimator's workers share one
+/// GaitState writer): Fast DDS serialises the history under the writer's lock, and the key
+/// hash, which Fast DDS computes before taking it, is serialised by the registered type
+/// (detail::CountingType::getKey, topic.hpp). The counters are then only approximately ordered.
 /// With synchronous publishing and readers in the same process, readers' callbacks may run
 /// inside write().
 
