@@ -3,7 +3,6 @@
 // The /dev/shm side of a kill and restart, for every service, is in test_crashes.cpp.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <thread>
 
 #include "common/clock.hpp"
