@@ -236,9 +236,18 @@ TEST_F(BadSamples, AForeignTypeWithOurTypeNameIsRejectedAsMalformed) {
     return st.current_count >= 1;
   }, 10s));
   std::uint64_t junk = 0x4242424242424242ull;
-  for (int i = 0; i < 3; ++i) writer->write(&junk);
+  // Best effort, and discovery is asymmetric: this writer can have matched the estimator's
+  // reader before that reader knows the writer, and a sample sent then is dropped unseen (a
+  // fresh-clone run lost all of a single burst of 3). So send one every 100 ms until the
+  // status (1 Hz) shows the count.
+  int sent = 0;
+  const bool counted = wait_until(
+      [&] {
+        if (sent++ % 10 == 0) writer->write(&junk);
+        return observer_->reason_count("estimator", "malformed") >= 1;
+      },
+      10s);
   injector_->publish_good(20);
-  const bool counted = reason_reaches("malformed", 1);
   foreign->publisher().delete_datawriter(writer);
   foreign->get().delete_topic(topic);
   EXPECT_TRUE(counted) << "the short payload should be counted as malformed";
