@@ -98,6 +98,7 @@ void GaitEstimator::reset() {
   solver_failures_ = 0;
   nis_pos_ = nis_count_ = 0;
   nis_baseline_ = 0.0;
+  fit_level_ = 0.0;  // a new subject (or none): its level is unknown; re-initializations keep it
   adapting_s_ = 0.0;
   pending_reinit_ = pending_diverged_ = false;
   est_ = GaitEstimate{};
@@ -361,7 +362,17 @@ void GaitEstimator::update_conformance(const VelocitySample& s) {
     dofs += dof_ring_[static_cast<std::size_t>(i)];
   }
   est_.nis_window_per_dof = dofs > 0 ? sum / dofs : 0.0;
-  est_.conforming = est_.nis_window_per_dof <= cfg_.divergence_nis_per_dof;
+  // Against the subject's own level, capped (EstimatorConfig::divergence_ratio); the level
+  // learns from full, conforming windows only.
+  const double limit = cfg_.divergence_nis_per_dof;
+  est_.conforming = est_.nis_window_per_dof <= std::max(limit, cfg_.divergence_ratio * std::min(fit_level_, limit));
+  if (est_.conforming && nis_count_ == cfg_.nis_window) {
+    if (fit_level_ <= 0.0) {
+      fit_level_ = std::min(est_.nis_window_per_dof, limit / cfg_.divergence_ratio);
+    } else {
+      fit_level_ += std::min(1.0, std::max(tau, 0.0) / cfg_.adapt_baseline_s) * (est_.nis_window_per_dof - fit_level_);
+    }
+  }
   // Adaptive process noise against the subject's own NIS level (see EstimatorConfig).
   const double nisw = est_.nis_window_per_dof;
   if (nis_count_ == cfg_.nis_window && nis_baseline_ <= 0.0) nis_baseline_ = nisw;  // first full window

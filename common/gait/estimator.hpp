@@ -119,6 +119,7 @@ class GaitEstimator {
   int nonconforming_steps_ = 0;
   double nis_baseline_ = 0.0;  // slow average of the windowed NIS per dof (0 = not yet known)
   double adapting_s_ = 0.0;    // how long the process-noise boost has been on without a break
+  double fit_level_ = 0.0;     // the subject's own NIS per dof while conforming (EstimatorConfig::divergence_ratio)
   int solver_failures_ = 0;
   double last_t_ = 0.0;
   bool have_last_ = false;

@@ -55,6 +55,7 @@ void validate(const EstimatorConfig& c) {
   check(c.nis_window >= 1 && c.nis_window <= 10000, "nis_window", c.nis_window, "1..10000");
   check(pos(c.divergence_nis_per_dof), "divergence_nis_per_dof", c.divergence_nis_per_dof, "> 0");
   check(c.divergence_steps >= 1, "divergence_steps", c.divergence_steps, ">= 1");
+  check(std::isfinite(c.divergence_ratio) && c.divergence_ratio >= 1, "divergence_ratio", c.divergence_ratio, ">= 1");
   check(pos(c.adapt_nis_per_dof), "adapt_nis_per_dof", c.adapt_nis_per_dof, "> 0");
   check(std::isfinite(c.adapt_ratio) && c.adapt_ratio >= 1, "adapt_ratio", c.adapt_ratio, ">= 1");
   check(pos(c.adapt_baseline_s), "adapt_baseline_s", c.adapt_baseline_s, "> 0 s");

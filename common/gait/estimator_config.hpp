@@ -87,6 +87,19 @@ struct EstimatorConfig {
   int nis_window = 25;              ///< samples averaged for the windowed conformance statistic
   double divergence_nis_per_dof = 30.0;  ///< windowed NIS / dof above this counts as non-conforming
   int divergence_steps = 30;        ///< consecutive non-conforming steps that trigger re-initialization
+  /// A subject the model fits less well has a higher NIS level of its own, f: it is
+  /// non-conforming only above max(divergence_nis_per_dof, divergence_ratio *
+  /// min(f, divergence_nis_per_dof)), i.e. well above its own level, at most divergence_ratio
+  /// times the fixed threshold. f is a slow average (adapt_baseline_s) of the windowed NIS per
+  /// dof over conforming steps only; it starts at most at divergence_nis_per_dof /
+  /// divergence_ratio (so the fixed threshold holds until the subject has shown its level) and
+  /// survives re-initializations: a fault or a wrong lock never raises it, so neither can
+  /// excuse itself. With the fixed threshold alone, a synthetic soak subject at ~32 per dof
+  /// (phase within 3 %, v within 5 % of the truth throughout) re-initialized every ~5 s
+  /// (tests/system/test_bridge_pipeline.cpp, docs/reliability.md). Subjects the model fits
+  /// (f below divergence_nis_per_dof / divergence_ratio, ~2 on synthetic and ~3 on real walks)
+  /// see the fixed threshold. 1 = the fixed threshold only.
+  double divergence_ratio = 3.0;
 
   /// Adaptive process noise: while the windowed NIS per dof exceeds both adapt_nis_per_dof
   /// (under the model it is chi-square/dof with 6 x nis_window dof: 1 +- 0.12 at the defaults)

@@ -60,6 +60,8 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_int("mhe.nis_window", &m.nis_window, 1, 10000, "samples", "Samples of the windowed conformance statistic");
   s.add_double("mhe.divergence_nis_per_dof", &m.divergence_nis_per_dof, 1e-3, inf, "", "Windowed NIS/dof above this is non-conforming");
   s.add_int("mhe.divergence_steps", &m.divergence_steps, 1, 1000000, "steps", "Non-conforming steps before re-initializing");
+  s.add_double("mhe.divergence_ratio", &m.divergence_ratio, 1.0, 100.0, "x",
+               "Non-conforming only above this times the subject's own NIS level (capped at divergence_nis_per_dof); 1 = fixed threshold");
   s.add_double("mhe.adapt_nis_per_dof", &m.adapt_nis_per_dof, 1e-3, inf, "", "Windowed NIS/dof above this inflates the process noise");
   s.add_double("mhe.adapt_q_factor", &m.adapt_q_factor, 1.0, 1e6, "x", "Process noise inflation factor (1 = off)");
   s.add_double("mhe.adapt_max_s", &m.adapt_max_s, 1e-3, 3600.0, "s", "Longest inflation; a NIS level still high after it is the new baseline");

@@ -233,6 +233,14 @@ def main():
           f"{r['never_estimated']} never estimated ({r['never_explained_by_host_stalls']} during host stalls); "
           + (f"the latest {r['late_worst_ms']:.1f} ms after its JointState; " if r["late_steps"] else "") +
           f"{r['unlocked_states']} unlocked, {r['bridged_states']} bridged")
+    listed = r.get("reinitializations_listed", [])
+    if r.get("reinitializations"):
+        when = ", ".join(f"{x['t_s']:.1f} s {x['subject']}{' (diverged)' if x['diverged'] else ''}" for x in listed[:12])
+        more = f", ... ({len(listed)} listed)" if len(listed) > 12 else ""
+        print(f"- re-initializations while measuring: {r['reinitializations']} "
+              f"({r['reinitializations_after_divergence']} after a divergence): {when}{more}")
+    else:
+        print("- re-initializations while measuring: 0")
     print(f"- host stall probe (SCHED_FIFO 99 on {r['stall_probe_realtime_threads']}/{r['stall_probe_cpus']} CPUs): "
           f"{r['host_stalls']} wake-ups more than {r['stall_threshold_ms']:g} ms late, worst "
           f"{r['host_stall_worst_ms']:.1f} ms")

@@ -74,7 +74,16 @@ struct Interval {
 struct SubjectStats {
   SeqTrack states, events;
   std::uint64_t late = 0, never = 0, bridged = 0, unlocked = 0, last_joint_seq = 0;
+  std::uint64_t reinitialized = 0, diverged = 0;
   std::int64_t last_joint_publish_ns = 0;
+};
+
+// A re-initialization seen while measuring: when (s from the start of the measured window),
+// whom, and whether a divergence caused it (else a gap or repeated solver failures).
+struct Reinit {
+  double t_s = 0;
+  std::string subject;
+  bool diverged = false;
 };
 
 // JointStates that never got a state: the gap between two consecutive estimated ones.
@@ -218,6 +227,9 @@ int run(int argc, char** argv) {
   std::vector<ClientStats> client_stats(static_cast<std::size_t>(clients));
   std::vector<Interval> late_intervals;
   std::vector<Skip> skips;
+  std::vector<Reinit> reinits;
+  constexpr std::size_t kMaxReinitsListed = 200;
+  std::int64_t measure_start_ns = 0;  // written before `measuring` is set, read after
   StallProbe probe(static_cast<std::int64_t>(stall_ms * 1e6), monitor);
   {
     auto observer = participant(domain, monitor ? "gaitcast-soak-monitor" : "gaitcast-soak-load", shm);
@@ -241,6 +253,12 @@ int run(int argc, char** argv) {
         return;
       }
       if (!s.locked()) ++sub.unlocked;
+      if (s.reinitialized()) {
+        ++sub.reinitialized;
+        sub.diverged += s.diverged() ? 1 : 0;
+        if (reinits.size() < kMaxReinitsListed)
+          reinits.push_back({static_cast<double>(s.publish_mono_ns() - measure_start_ns) * 1e-9, s.subject_id().to_string(), s.diverged()});
+      }
       if (s.publish_mono_ns() - s.joint_publish_mono_ns() > period_ns) {
         ++sub.late;
         late_intervals.push_back({s.joint_publish_mono_ns(), s.publish_mono_ns()});
@@ -327,6 +345,7 @@ int run(int argc, char** argv) {
       });
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
+    measure_start_ns = svc::mono_ns();
     measuring = true;
     std::this_thread::sleep_for(std::chrono::duration<double>(duration));
     measuring = false;
@@ -340,7 +359,10 @@ int run(int argc, char** argv) {
   std::lock_guard<std::mutex> lock(mutex);
   nlohmann::json out;
   std::uint64_t late = 0, never = 0, st_rx = 0, st_lost = 0, ev_rx = 0, ev_lost = 0, bridged = 0, unlocked = 0, old = 0;
+  std::uint64_t reinitialized = 0, diverged = 0;
   for (const auto& [id, s] : per_subject) {
+    reinitialized += s.reinitialized;
+    diverged += s.diverged;
     late += s.late;
     never += s.never;
     st_rx += s.states.received;
@@ -390,6 +412,11 @@ int run(int argc, char** argv) {
   out["stall_threshold_ms"] = stall_ms;
   out["bridged_states"] = bridged;
   out["unlocked_states"] = unlocked;
+  out["reinitializations"] = reinitialized;
+  out["reinitializations_after_divergence"] = diverged;
+  nlohmann::json listed = nlohmann::json::array();
+  for (const Reinit& r : reinits) listed.push_back({{"t_s", r.t_s}, {"subject", r.subject}, {"diverged", r.diverged}});
+  out["reinitializations_listed"] = listed;  // the first kMaxReinitsListed
   std::uint64_t sent = 0, ok = 0, stale = 0, other = 0, timeouts = 0, failed = 0, behind = 0;
   std::vector<std::int64_t> rtt;
   for (const auto& c : client_stats) {

@@ -44,4 +44,6 @@ gaitcast_add_system_test(test_crashes)
 # In-process, no DDS: the bridge's sources and pipeline.
 add_executable(test_bridge_pipeline test_bridge_pipeline.cpp)
 target_link_libraries(test_bridge_pipeline PRIVATE gaitcast_bridge GTest::gtest GTest::gtest_main)
-gtest_discover_tests(test_bridge_pipeline DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
+target_compile_definitions(test_bridge_pipeline PRIVATE GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json")
+gtest_discover_tests(test_bridge_pipeline DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS system FIXTURES_REQUIRED system_model)

@@ -1,15 +1,22 @@
 // The encoder-bridge's sources and pipeline, in-process (no DDS): replay resampling, the
 // velocity filter delay handling (stamp = tick - group delay, angle interpolated to it),
-// warm-up, and recovery after a missing reading.
+// warm-up, recovery after a missing reading, looping; and the core estimator tracking a
+// synthetic subject through the bridge's pipeline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
+#include "common/conversions.hpp"
 #include "data/synth.hpp"
 #include "encoder_bridge/joint_pipeline.hpp"
 #include "encoder_bridge/replay_source.hpp"
 #include "encoder_bridge/synthetic_source.hpp"
+#include "gait/estimator.hpp"
+#include "gait/model_io.hpp"
 
 namespace gaitcast::bridge {
 namespace {
@@ -152,6 +159,91 @@ TEST(BridgePipeline, ALoopingSyntheticWalkWrapsWithoutAPhaseJump) {
   for (int c = 0; c < 6; ++c) {
     EXPECT_LT(std::abs(first.velocity_rad_s[c] - last.velocity_rad_s[c]), 2.0 * largest_step) << "channel " << c;
   }
+}
+
+
+// The soak's subject synth03 (seed 1) and the soak's model (GAITCAST_SYSTEM_MODEL: the same
+// `gaitcast synth`/`train` commands): the model fits this subject less well, its windowed NIS
+// per dof sits at ~15-55 (median 32) while the phase is within 3 % and v within 5 % of the truth. With the
+// fixed divergence threshold alone (divergence_ratio 1) it crossed 30 for 30 steps every ~5 s
+// and re-initialized (54 times in a 300 s soak, all this subject); measured against its own
+// level (EstimatorConfig::divergence_ratio) it keeps its lock.
+struct FitRun {
+  int reinit = 0, locked = 0, within = 0;
+  int diverged_in_swap = 0, within_after_swap = 0, locked_after_swap = 0;
+  std::vector<double> nis;
+};
+
+constexpr double kSwapFrom = 60.0, kSwapTo = 63.0;  // s; legs exchanged (swap_legs)
+
+FitRun track_synth03(double divergence_ratio, bool swap_legs = false) {
+  const auto model = std::make_shared<const GaitModel>(load_model(GAITCAST_SYSTEM_MODEL));
+  SynthConfig cfg;  // the bridge's: synthetic.walk_s 120, seed 1, 0.2 deg noise
+  cfg.duration_s = 120.0;
+  cfg.seed = 1;
+  const SynthSubject subject = random_subject("synth03", 1);
+  const SynthTrial truth = synthesize_walk(subject, cfg);
+  JointPipeline pipeline(std::make_unique<SyntheticSource>(subject, cfg, false, false), 100.0, 15.0);
+  EstimatorConfig ec;
+  ec.divergence_ratio = divergence_ratio;
+  GaitEstimator estimator(model, ec);
+  FitRun run;
+  msg::JointState js;
+  svc::JointInput in;
+  for (std::uint64_t tick = 0; tick + 2 < static_cast<std::uint64_t>(truth.trial.samples()); ++tick) {
+    if (pipeline.produce(tick, static_cast<std::int64_t>(tick) * 10'000'000, 0, js) != JointPipeline::Produced::kSample) continue;
+    if (svc::from_msg(js, 0, in)) continue;
+    const double t = in.velocity.t_s;
+    const bool swapped = swap_legs && t >= kSwapFrom && t < kSwapTo;
+    if (swapped) in.velocity.z = (Vector6() << in.velocity.z.tail<3>(), in.velocity.z.head<3>()).finished();
+    estimator.step(in.velocity);
+    const GaitEstimate& e = estimator.estimate();
+    run.reinit += e.reinitialized ? 1 : 0;
+    if (e.diverged && t >= kSwapFrom && t < kSwapTo + 1.0) ++run.diverged_in_swap;
+    if (!e.locked()) continue;
+    ++run.locked;
+    const double pos = static_cast<double>(js.stamp_ns()) * 1e-7;  // truth sample index at the stamp
+    const auto i = static_cast<Eigen::Index>(std::floor(pos));
+    const double a = pos - static_cast<double>(i);
+    const double phase = (1 - a) * truth.truth.phase_l(i) + a * truth.truth.phase_l(i + 1);
+    const double d = e.s_l() - phase;
+    const double v_err = e.v() / truth.truth.phase_rate_hz(i) - 1.0;
+    const bool within = std::abs(d - std::round(d)) < 0.03 && std::abs(v_err) < 0.05;
+    run.within += within ? 1 : 0;
+    if (t > kSwapTo + 2.5) {  // two strides after the swap is undone
+      ++run.locked_after_swap;
+      run.within_after_swap += within ? 1 : 0;
+    }
+    run.nis.push_back(e.nis_window_per_dof);
+  }
+  return run;
+}
+
+TEST(BridgePipeline, ASubjectTheModelFitsLessWellKeepsItsLockWithoutFalseDivergences) {
+  FitRun fixed = track_synth03(1.0), own = track_synth03(EstimatorConfig{}.divergence_ratio);
+  ASSERT_GT(own.locked, 11000);
+  std::vector<double> nis = own.nis;
+  std::nth_element(nis.begin(), nis.begin() + static_cast<std::ptrdiff_t>(nis.size() / 2), nis.end());
+  const double median_nis = nis[nis.size() / 2];
+  std::printf("synth03: median windowed NIS/dof %.1f; re-initializations %d (fixed threshold) vs %d; locked "
+              "estimates within 3 %% phase / 5 %% v: %.1f %% vs %.1f %%\n",
+              median_nis, fixed.reinit, own.reinit, 100.0 * fixed.within / fixed.locked, 100.0 * own.within / own.locked);
+  EXPECT_GT(median_nis, 10.0) << "premise: the model fits this subject less well than the usual ~2 per dof";
+  EXPECT_GT(fixed.reinit, 5) << "premise: the fixed threshold alone re-initializes this subject over and over";
+  EXPECT_EQ(own.reinit, 0);
+  EXPECT_GT(static_cast<double>(own.within) / own.locked, 0.98) << "and the estimate it keeps is right";
+}
+
+// ... while a real fault on that subject is still caught: legs swapped for 3 s are a
+// half-cycle phase jump, far above even this subject's own level.
+TEST(BridgePipeline, ASubjectTheModelFitsLessWellStillDivergesOnSwappedLegs) {
+  const FitRun run = track_synth03(EstimatorConfig{}.divergence_ratio, true);
+  std::printf("synth03, legs swapped %.0f-%.0f s: %d divergences then, %d re-initializations in all; after: %.1f %% "
+              "within tolerance\n",
+              kSwapFrom, kSwapTo, run.diverged_in_swap, run.reinit, 100.0 * run.within_after_swap / run.locked_after_swap);
+  EXPECT_GE(run.diverged_in_swap, 1);
+  ASSERT_GT(run.locked_after_swap, 5000);
+  EXPECT_GT(static_cast<double>(run.within_after_swap) / run.locked_after_swap, 0.98);
 }
 
 }  // namespace
