@@ -1,17 +1,21 @@
 # System tests: the three real services (build/bin) on loopback, driven and checked by a
-# test participant and the core library in-process. Domain ids 180-209, 210-217 and 230 (issue
+# test participant and the core library in-process. Domain ids 180-209, 210-218 and 230 (issue
 # 7's reliability tests), one per TEST (system_support.hpp lists them).
 # A small model is trained once per build (fixture system_model) from synthetic subjects.
+# The fixture also trains the same subjects walking at 0.8, 1, 1.25 and 1.5 times their
+# preferred speed (model-speeds), for the speed-change fault test.
 set(system_model_dir ${CMAKE_CURRENT_BINARY_DIR}/model)
+set(system_model_speeds_dir ${CMAKE_CURRENT_BINARY_DIR}/model-speeds)
 add_test(NAME system_model
-  COMMAND sh -c "rm -rf '${system_model_dir}' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --out '${system_model_dir}' >/dev/null && '$<TARGET_FILE:gaitcast>' train --data '${system_model_dir}' --out '${system_model_dir}/model.json'")
+  COMMAND sh -c "rm -rf '${system_model_dir}' '${system_model_speeds_dir}' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --out '${system_model_dir}' >/dev/null && '$<TARGET_FILE:gaitcast>' train --data '${system_model_dir}' --out '${system_model_dir}/model.json' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --speeds 0.8,1,1.25,1.5 --out '${system_model_speeds_dir}' >/dev/null 2>&1 && '$<TARGET_FILE:gaitcast>' train --data '${system_model_speeds_dir}' --out '${system_model_speeds_dir}/model.json'")
 set_tests_properties(system_model PROPERTIES FIXTURES_SETUP system_model TIMEOUT 60 LABELS system)
 
 add_library(gaitcast_system_support STATIC process.cpp system_support.cpp joint_injector.cpp)
 target_link_libraries(gaitcast_system_support PUBLIC gaitcast_bridge GTest::gtest)
 target_compile_definitions(gaitcast_system_support PUBLIC
   GAITCAST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json")
+  GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json"
+  GAITCAST_SYSTEM_MODEL_SPEEDS="${system_model_speeds_dir}/model.json")
 
 set(system_test_env "")
 if(GAITCAST_ASAN)
@@ -37,7 +41,7 @@ add_dependencies(test_clients gaitcast-controller-example)
 gaitcast_add_system_test(test_config)
 # Model/config file trust (issue 7 item 6): domain 230.
 gaitcast_add_system_test(test_file_trust)
-# Sensor faults end to end with recovery against the truth (issue 7 item 1): domains 210-217.
+# Sensor faults end to end with recovery against the truth (issue 7 item 1): domains 210-218.
 gaitcast_add_system_test(test_sensor_faults)
 # kill -9 of the bridge / prediction service, /dev/shm of each service (issue 7 item 2): 204, 206-209 (on a private /dev/shm each).
 gaitcast_add_system_test(test_crashes)

@@ -41,10 +41,10 @@ struct Recovery {
 
 class SensorFaults : public ::testing::Test {
  protected:
-  void start(int domain, const SynthConfig& walk = default_walk()) {
+  void start(int domain, const SynthConfig& walk = default_walk(), std::vector<std::string> estimator_args = {}) {
     launch_ = std::make_unique<Launcher>(domain, "faults");
     observer_ = std::make_unique<Observer>(domain);
-    estimator_ = launch_->estimator();
+    estimator_ = launch_->estimator(std::move(estimator_args));
     injector_ = std::make_unique<JointInjector>(observer_->participant(), "synth01", 1, walk);
     ASSERT_TRUE(injector_->wait_for_estimator(10s)) << estimator_->log();
     ASSERT_TRUE(observer_->wait_for_state_writer(10s));
@@ -368,6 +368,27 @@ TEST_F(SensorFaults, ASpeedChangeBeyondTheModelsRangeIsFlaggedByTheConformanceSt
   EXPECT_EQ(unlocked, 0);
   EXPECT_GT(nis_med, 5.0) << "the model mismatch must show in the conformance statistic";
   EXPECT_LT(v_med, 0.05);
+}
+
+// The same 1.5x change with a model trained on the same 8 subjects walking at 0.8, 1, 1.25 and
+// 1.5 times their preferred speed (GAITCAST_SYSTEM_MODEL_SPEEDS, as the paper's model covers
+// several treadmill speeds): the new speed is inside the model, and the estimate re-locks
+// within two strides like every other fault.
+TEST_F(SensorFaults, ASpeedChangeWithinAModelTrainedOnSeveralSpeedsRelocks) {
+  SynthConfig w = default_walk();
+  w.speed_step_at_s = 4.0;
+  w.speed_step_ratio = 1.5;
+  w.speed_step_ramp_s = 0.3;
+  start(218, w, {"--set", std::string("estimator.model=") + GAITCAST_SYSTEM_MODEL_SPEEDS});
+  injector_->publish_good(400);
+  const std::uint64_t good_seq = 431;  // first sample after the ramp
+  injector_->publish_good(300);
+  ASSERT_TRUE(wait_until([&] { return states_after_seq(good_seq + 250) > 0; }, 5s));
+  expect_finite_and_bounded();
+  expect_tracking_before(400);
+  const Flags f = flags_between(400, good_seq + 200);
+  EXPECT_GT(f.max_nis_window, 1.5) << "the change shows in the conformance statistic";
+  report("speed_x1.5_multispeed_model", recovery_after(good_seq), f);
 }
 
 TEST_F(SensorFaults, AStopAndRestartOfWalkingIsDetectedAndRelocks) {
