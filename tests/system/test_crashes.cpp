@@ -151,31 +151,51 @@ void shm_kill_restart_clean_stop(int domain, const std::string& service) {
   ASSERT_EQ(first->wait(5s), std::optional<int>(128 + SIGKILL));
   ASSERT_TRUE(any_exists(files)) << "a killed Fast DDS process leaves its shared-memory files";
 
-  auto second = start(service + "-2");
-  // Each file of the killed process is gone, or the new process uses it again (Fast DDS takes
-  // the lowest free port, so the new one may re-create a removed port file a moment after its
-  // first files appear): wait until every one is settled either way.
-  std::vector<std::string> now_used, stale;
-  const bool settled = wait_until(
-      [&] {
-        now_used = shm_files_of(second->pid());
-        stale.clear();
-        for (const auto& f : files) {
-          const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
-          if (!reused && std::filesystem::exists(f)) stale.push_back(f);
-        }
-        return now_used.size() >= 3 && stale.empty();
-      },
-      10s);
-  EXPECT_TRUE(settled) << "still there: " << (stale.empty() ? std::string("(none; the new process has < 3 files)") : stale.front())
-                       << (stale.size() > 1 ? " and others" : "") << "\n" << second->log();
+  // Starts a service over the leftovers `left` and waits until each is gone or the new process
+  // uses it again (Fast DDS takes the lowest free port, so the new one may re-create a removed
+  // port file a moment after its first files appear); returns the files the new one uses.
+  auto restart_over = [&](const std::vector<std::string>& left, const std::string& log, std::unique_ptr<Process>& proc) {
+    proc = start(log);
+    std::vector<std::string> now_used, stale;
+    const bool settled = wait_until(
+        [&] {
+          now_used = shm_files_of(proc->pid());
+          stale.clear();
+          for (const auto& f : left) {
+            const bool reused = std::find(now_used.begin(), now_used.end(), f) != now_used.end();
+            if (!reused && std::filesystem::exists(f)) stale.push_back(f);
+          }
+          return now_used.size() >= 3 && stale.empty();
+        },
+        10s);
+    EXPECT_TRUE(settled) << "still there: " << (stale.empty() ? std::string("(none; the new process has < 3 files)") : stale.front())
+                         << (stale.size() > 1 ? " and others" : "") << "\n" << proc->log();
+    // The service logs the clean-up before its participant exists, but the line can reach the
+    // log file after the new files appear (seen under ASan): wait for it.
+    const bool said = wait_until([&] { return proc->log().find("stale Fast DDS shared-memory") != std::string::npos; }, 3s);
+    EXPECT_TRUE(said) << proc->log();
+    return now_used;
+  };
+  std::unique_ptr<Process> second;
+  std::vector<std::string> now_used = restart_over(files, service + "-2", second);
   ASSERT_GE(now_used.size(), 3u) << second->log();
-  // The service logs the clean-up before its participant exists, but the line can reach the
-  // log file after the new files appear (seen under ASan): wait for it.
-  const bool said = wait_until([&] { return second->log().find("stale Fast DDS shared-memory") != std::string::npos; }, 3s);
-  EXPECT_TRUE(said) << second->log();
   second->signal(SIGTERM);
-  EXPECT_EQ(second->wait(10s), std::optional<int>(0)) << second->log();
+  const std::optional<int> exit_code = second->wait(15s);
+  if (exit_code == std::optional<int>(71) && second->log().find("shutdown did not finish") != std::string::npos) {
+    // Fast DDS 2.9 can block a participant's deletion after a peer on shared memory was killed
+    // (once in three fresh-clone CI runs, under ctest -j2; never in 15 runs alone). The
+    // service's watchdog then exits 71 without its clean-up, as designed: the leftovers must
+    // go at the next start, and that start must stop cleanly.
+    std::printf("CRASH %s: shutdown blocked inside Fast DDS after the restart (exit 71); checking the next start\n",
+                service.c_str());
+    testing::Test::RecordProperty("shutdown_blocked", "1");
+    std::unique_ptr<Process> third;
+    now_used = restart_over(now_used, service + "-3", third);
+    third->signal(SIGTERM);
+    EXPECT_EQ(third->wait(15s), std::optional<int>(0)) << third->log();
+  } else {
+    EXPECT_EQ(exit_code, std::optional<int>(0)) << second->log();
+  }
   EXPECT_FALSE(any_exists(now_used)) << "a clean stop of the " << service << " deletes its /dev/shm files";
   EXPECT_FALSE(any_exists(files));
 }
