@@ -15,9 +15,11 @@ add_library(gaitcast_core STATIC
   gait/estimator.cpp
   gait/estimator_startup.cpp
   gait/predictor.cpp
+  gait/sensed_events.cpp
   data/sha256.cpp
   data/causal_differentiator.cpp
   data/trial_io.cpp
+  data/event_sensor_sim.cpp
   data/trial_csv.cpp
   data/opensim_io.cpp
   data/dataset.cpp

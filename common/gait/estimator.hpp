@@ -21,6 +21,7 @@
 #include "gait/gait_model.hpp"
 #include "gait/measurement_model.hpp"
 #include "gait/slsqp_solver.hpp"
+#include "gait/sensed_events.hpp"
 #include "gait/window_problem.hpp"
 
 namespace gaitcast {
@@ -34,13 +35,6 @@ enum class SampleVerdict : std::uint8_t {
 };
 const char* to_string(SampleVerdict v);
 
-/// A detected gait event used as a measurement (paper §VI), e.g. a foot switch's IC.
-struct EventObservation {
-  double t_s = 0.0;
-  Leg leg = Leg::Left;
-  GaitEvent event = GaitEvent::IC;
-};
-
 class GaitEstimator {
  public:
   /// Throws std::invalid_argument on a bad config (naming the key) or a null model.
@@ -51,11 +45,11 @@ class GaitEstimator {
 
   /// Uses one measurement (eq. 27) and runs one MHE step; returns why it was refused otherwise.
   SampleVerdict step(const VelocitySample& sample);
-  /// Uses a detected event (paper §VI): the leg's phase at ev.t_s equals the event's model
-  /// phase (0 for IC, eq. 35 otherwise) modulo 1. The measurement is linear in the state, so
-  /// it is absorbed into the arrival cost exactly (process noise over the window ignored).
-  /// Returns false (and counts it) when not tracking or the model lacks that event.
-  bool observe_event(const EventObservation& ev);
+  /// Uses a sensed event (paper §VI): the leg's phase at ev.t_s equals the event's phase (0 for
+  /// IC, eq. 35 plus the subject's offset G9 otherwise) modulo 1. Linear in the state, so it is
+  /// absorbed into the arrival cost exactly (process noise over the window ignored). Screened
+  /// and gated first (G8); every verdict is counted (events_counted()).
+  EventVerdict observe_event(const EventObservation& ev);
   /// Forgets everything (back to WaitingForData).
   void reset();
   /// Skips the start-up: tracking begins from a known belief (mean, cov) of the state at t_s
@@ -69,7 +63,9 @@ class GaitEstimator {
   const Eigen::VectorXd& lower_bounds() const { return lower_; }
   const Eigen::VectorXd& upper_bounds() const { return upper_; }
   std::uint64_t rejected(SampleVerdict v) const { return rejected_[static_cast<int>(v)]; }
-  std::uint64_t events_rejected() const { return events_rejected_; }
+  /// Sensed events with this verdict since the subject started.
+  std::uint64_t events_counted(EventVerdict v) const { return sensed_.counted(v); }
+  std::uint64_t events_rejected() const;
 
   /// The condensed window cost at x for the current window (for gradient checks).
   double window_cost(const Eigen::VectorXd& x, Eigen::VectorXd* grad);
@@ -83,6 +79,7 @@ class GaitEstimator {
   void update_conformance(const VelocitySample& s);
   void publish_current(double t);
   void absorb_leaving_sample();
+  EventVerdict fuse_event(const EventObservation& ev);
   double measurement_variance(double v) const;
   double grid_cost(double s0, double v, double ds) const;
 
@@ -127,7 +124,7 @@ class GaitEstimator {
   double model_velocity_rms_ = 0.0;  // mean gait at the mean stride time, for "is walking"
   Eigen::MatrixXd I_n_;
   MeasurementModel::Projection mean_projection_{};
-  std::uint64_t events_rejected_ = 0;
+  SensedEventTracker sensed_;
 
   GaitEstimate est_;
   std::uint64_t rejected_[4] = {0, 0, 0, 0};

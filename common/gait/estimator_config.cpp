@@ -65,6 +65,7 @@ void validate(const EstimatorConfig& c) {
         c.adapt_q_factor, "[1, 1e6]");
   check(pos(c.gap_reset_s), "gap_reset_s", c.gap_reset_s, "> 0 s");
   check(pos(c.event_sigma), "event_sigma", c.event_sigma, "> 0");
+  validate(c.sensed);
 }
 
 const char* to_string(SolverStatus s) {

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "gait/sensed_events.hpp"
+
 namespace gaitcast {
 
 /// How the MHE problem (eq. 18–24) is posed to the solver.
@@ -130,6 +132,8 @@ struct EstimatorConfig {
 
   /// Extra standard deviation of event measurements (paper §VI), cycles.
   double event_sigma = 0.01;
+  /// Checks and timing adaptation of sensed events (docs/method.md G8, G9).
+  SensedEventConfig sensed;
 };
 
 /// Checks every field; throws std::invalid_argument naming the key, the value and the range.

@@ -4,6 +4,7 @@
 /// conformance and flags.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 
 #include "gait/estimator_config.hpp"
@@ -35,6 +36,11 @@ struct GaitEstimate {
   bool reinitialized = false;    ///< the estimator restarted its start-up on this step
   bool diverged = false;         ///< ... because the measurements stopped conforming
   bool after_gap = false;        ///< a gap longer than 1.5 sample times preceded this sample
+  /// Sensed events used since the subject started (paper §VI, docs/method.md G8).
+  std::uint64_t sensed_events_used = 0;
+  /// The subject's own event timing learned from sensed events, cycles added to s_ev (eq. 35;
+  /// s_IC = 0), [leg][IC, FF, HO, TO] (docs/method.md G9); zero without sensors.
+  std::array<std::array<double, kEvents>, kLegs> event_phase_offset{};
   std::uint64_t steps = 0;
   std::uint64_t reinitializations = 0;
 
@@ -43,6 +49,11 @@ struct GaitEstimate {
   double s_l() const { return x(kIdxSl); }
   double s_r() const { return x(kIdxSl) - x(kIdxDs); }
   double stride_time_s() const { return 1.0 / x(kIdxV); }
+  /// Gait phase of a leg counted from its (sensed) initial contact: s minus the leg's IC offset
+  /// (G9), unwrapped like s. Equal to s without sensors.
+  double phase_from_ic(Leg leg) const {
+    return (leg == Leg::Left ? s_l() : s_r()) - event_phase_offset[static_cast<std::size_t>(leg)][0];
+  }
   /// Standard deviation of s_r = s_l - ds from the covariance.
   double s_r_std() const {
     return std::sqrt(std::max(0.0, P(kIdxSl, kIdxSl) + P(kIdxDs, kIdxDs) - 2.0 * P(kIdxSl, kIdxDs)));

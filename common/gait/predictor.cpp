@@ -126,7 +126,8 @@ void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPre
         et = EventTiming{};
         continue;
       }
-      const double s_ev = model_.event_phase(ev, xstar);  // eq. (35)
+      // eq. (35), plus the subject's timing learned from sensed events (docs/method.md G9)
+      const double s_ev = model_.event_phase(ev, xstar) + est.event_phase_offset[leg][static_cast<std::size_t>(ev)];
       double dphase = s_ev - frac;
       // eq. (36) wraps into [0, 1); the grace rule into [-grace, 1 - grace).
       const double lo = rule == EventRule::NextCycle ? 0.0 : -cfg_.grace;

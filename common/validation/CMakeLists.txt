@@ -11,6 +11,8 @@ add_library(gaitcast_validation STATIC
   report_json.cpp
   report_csv.cpp
   report_markdown.cpp
+  lodo.cpp
+  report_lodo.cpp
 )
 target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)

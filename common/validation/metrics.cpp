@@ -78,6 +78,7 @@ void ModelRun::merge(const ModelRun& o) {
   step_us_tracking.insert(step_us_tracking.end(), o.step_us_tracking.begin(), o.step_us_tracking.end());
   reinitializations += o.reinitializations;
   trials_never_locked += o.trials_never_locked;
+  for (const auto& [key, n] : o.sensed_events) sensed_events[key] += n;
 }
 
 StepTimeSummary summarize_step_times(const std::vector<float>& step_us) {

@@ -100,6 +100,9 @@ struct ModelRun {
   std::vector<float> step_us_tracking;
   std::int64_t reinitializations = 0;
   std::int64_t trials_never_locked = 0;
+  /// Simulated foot sensor: reports made ("reported", "reported_false") and the estimator's
+  /// verdict on each (to_string(EventVerdict) -> count).
+  std::map<std::string, std::int64_t> sensed_events;
   void merge(const ModelRun& o);
 };
 

@@ -79,6 +79,14 @@ json ratios_json(const ModelRun& lat, const ModelRun& base, int rule) {
   return j;
 }
 
+json event_sensor_json(const EventSensorConfig& s) {
+  if (!s.enabled()) return nullptr;
+  json events = json::array();
+  for (GaitEvent ev : s.events) events.push_back(to_string(ev));
+  return {{"events", events}, {"delay_ms", s.delay_s * 1e3}, {"jitter_ms", s.jitter_s * 1e3}, {"miss", s.miss},
+          {"false_rate_hz", s.false_rate_hz}, {"seed", s.seed}};
+}
+
 json config_json(const ValidationConfig& c) {
   const EstimatorConfig& e = c.run.estimator;
   return {{"estimator",
@@ -93,6 +101,7 @@ json config_json(const ValidationConfig& c) {
           {"measured_filter", {{"cutoff_hz", c.run.filter.cutoff_hz}, {"order", c.run.filter.order}}},
           {"training", {{"modes", c.training.modes}, {"points", c.training.points}, {"harmonics", c.training.harmonics}}},
           {"baseline_q_factor", c.baseline_q_factor},
+          {"event_sensor", event_sensor_json(c.run.event_sensor)},
           {"jobs", c.jobs}};
 }
 
@@ -133,6 +142,7 @@ json metrics_json(const ValidationResult& res) {
   j["baseline"] = base;
   j["ratios_latent_over_baseline"] = ratios_json(res.latent, res.baseline, rule);
   j["reinitializations"] = res.latent.reinitializations;
+  j["sensed_events"] = res.latent.sensed_events;
   j["modes"] = res.latent_modes;
   j["config"] = config_json(res.config);
   if (!res.model_path.empty()) j["model"] = res.model_path;

@@ -67,6 +67,12 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
   double next_snapshot = -HUGE_VAL;
   bool ever_locked = false;
   double pos[kChannels], vel[kChannels];
+  const std::vector<SensedEvent> sensed =
+      simulate_event_sensor(trial.events, trial.time_s(0), trial.time_s(trial.samples() - 1), cfg.event_sensor,
+                            static_cast<std::uint64_t>(trial_index));
+  std::size_t next_sensed = 0;
+  run.sensed_events["reported"] += static_cast<std::int64_t>(sensed.size());
+  for (const SensedEvent& s : sensed) run.sensed_events["reported_false"] += s.spurious ? 1 : 0;
 
   for (Eigen::Index i = 0; i < trial.samples(); ++i) {
     VelocitySample smp;
@@ -82,6 +88,10 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
       smp.z = kin.velocity.row(i).transpose();
     }
     smp.t_s = trial.time_s(i) - out.input_delay_s;
+    for (; next_sensed < sensed.size() && sensed[next_sensed].arrival_s <= trial.time_s(i); ++next_sensed) {
+      const EventMark& m = sensed[next_sensed].mark;
+      ++run.sensed_events[to_string(est.observe_event({m.time_s, m.leg, m.event}))];
+    }
 
     const bool was_tracking = est.estimate().locked();
     const auto t_a = std::chrono::steady_clock::now();
@@ -130,7 +140,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
       score_trajectory(truth, e.t_s, e.stride_time_s(),
                        [&](double h, HorizonPrediction& hp) { pred.predict(e, q_now, h, hp); }, blk, run.excluded,
                        prefix, &knee);
-      score_phase(truth, e.t_s, e.s_l(), e.s_r(), blk, run.excluded, prefix, rp ? rec.true_phase : nullptr);
+      score_phase(truth, e.t_s, e.phase_from_ic(Leg::Left), e.phase_from_ic(Leg::Right), blk, run.excluded, prefix, rp ? rec.true_phase : nullptr);
       snapshot_events(pred, e, snap);
       if (rp) {
         rec.v = e.v();

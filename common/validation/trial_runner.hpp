@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "data/event_sensor_sim.hpp"
 #include "gait/estimator.hpp"
 #include "gait/predictor.hpp"
 #include "validation/metrics.hpp"
@@ -37,6 +38,9 @@ struct TrialRunConfig {
   EstimatorConfig estimator;   ///< Table II defaults; sample_time_s stays 0.01 at any rate
   PredictorConfig predictor;   ///< rule = the default rule ("events" in metrics.json)
   InputMode input = InputMode::Causal;
+  /// Simulated foot sensor from the trial's events (disabled by default): each report is given
+  /// to the estimator before the first sample recorded at or after its arrival (causal).
+  EventSensorConfig event_sensor;
   double diff_cutoff_hz = 15.0;  ///< CausalDifferentiator6 cutoff, Hz
   FilterConfig filter;           ///< "measured" signals: the training filter
   bool record_instants = false;  ///< keep InstantRecords (instants.csv, Figs. 4-5)

@@ -151,12 +151,20 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
-const char* to_string(Protocol p) { return p == Protocol::Loso ? "loso" : "fixed-model"; }
+const char* to_string(Protocol p) {
+  switch (p) {
+    case Protocol::Loso: return "loso";
+    case Protocol::FixedModel: return "fixed-model";
+    case Protocol::Lodo: return "lodo";
+  }
+  return "unknown";
+}
 
 Protocol parse_protocol(const std::string& text) {
   if (text == "loso") return Protocol::Loso;
   if (text == "fixed-model") return Protocol::FixedModel;
-  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model)");
+  if (text == "lodo") return Protocol::Lodo;
+  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, lodo)");
 }
 
 std::vector<Fold> make_loso_folds(const Dataset& data) {

@@ -20,8 +20,8 @@
 
 namespace gaitcast::validation {
 
-enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1 };
-const char* to_string(Protocol p);                 ///< "loso", "fixed-model"
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2 };
+const char* to_string(Protocol p);                 ///< "loso", "fixed-model", "lodo" (lodo.hpp)
 Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
 
 struct ValidationConfig {

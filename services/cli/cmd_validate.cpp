@@ -12,6 +12,8 @@
 #include "commands.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
+#include "data/event_sensor_sim.hpp"
+#include "validation/lodo.hpp"
 #include "validation/report.hpp"
 #include "validation/validation.hpp"
 
@@ -31,6 +33,9 @@ struct ValidateOpts {
   int modes = TrainingConfig{}.modes;
   double q_scale = 1.0, baseline_q_factor = 0.1, diff_cutoff_hz = 15.0;
   double adapt_q_factor = EstimatorConfig{}.adapt_q_factor;
+  std::string event_sensor;
+  double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
+  std::uint64_t sensor_seed = 1;
   bool no_plots = false;
 };
 
@@ -85,6 +90,29 @@ void print_summary(const nlohmann::json& m) {
               f(m["interval_coverage_95"]["events"]), f(m["step_time_us"]["p50"]), f(m["step_time_us"]["p99"]));
 }
 
+int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::chrono::steady_clock::time_point t0) {
+  std::vector<NamedDataset> sets;
+  for (const std::string& dir : o.data) {
+    NamedDataset s;
+    s.name = fs::path(dir).lexically_normal().filename().string();
+    if (s.name.empty()) s.name = fs::path(dir).lexically_normal().parent_path().filename().string();
+    s.data = load_dataset({dir});
+    std::fprintf(stderr, "[validate] %s: %s\n", s.name.c_str(), s.data.report.summary().c_str());
+    sets.push_back(std::move(s));
+  }
+  const std::vector<LodoFold> folds = run_lodo(sets, cfg);
+  write_lodo_outputs(folds, o.out);
+  for (const LodoFold& f : folds) {
+    const std::string sub = (fs::path(o.out) / f.held_out).string();
+    if (!o.no_plots) make_figures(sub);
+    std::printf("== held out %s ==\n", f.held_out.c_str());
+    print_summary(metrics_json(f.result));
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("wrote %s/metrics.json, report.md and one folder per data set (%.1f s)\n", o.out.c_str(), secs);
+  return 0;
+}
+
 }  // namespace
 
 Command add_validate(CLI::App& app) {
@@ -92,8 +120,8 @@ Command add_validate(CLI::App& app) {
   auto o = std::make_shared<ValidateOpts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
   sub->add_option("--out", o->out, "Output folder (metrics.json, report.md, CSVs, PNGs)")->required();
-  sub->add_option("--protocol", o->protocol, "loso or fixed-model (default: fixed-model with --model, else loso)")
-      ->check(CLI::IsMember({"loso", "fixed-model"}));
+  sub->add_option("--protocol", o->protocol, "loso, fixed-model or lodo (leave one data folder out; default: fixed-model with --model, else loso)")
+      ->check(CLI::IsMember({"loso", "fixed-model", "lodo"}));
   sub->add_option("--model", o->model, "Model file for the fixed-model protocol");
   sub->add_option("--jobs", o->jobs, "Worker threads (trials run in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--input", o->input, "Estimator input: causal (online differentiator) or zero-lag (filtfilt)")
@@ -112,14 +140,27 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_option("--event-sensor", o->event_sensor,
+                  "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
+  sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
+      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
+  sub->add_option("--event-sensor-jitter-ms", o->sensor_jitter_ms, "Foot sensor: std of the stamp error, ms")
+      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
+  sub->add_option("--event-sensor-miss", o->sensor_miss, "Foot sensor: probability that an event is not reported")
+      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
+  sub->add_option("--event-sensor-false-rate-hz", o->sensor_false_hz, "Foot sensor: false reports per second and leg")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  sub->add_option("--event-sensor-seed", o->sensor_seed, "Foot sensor: random seed")->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
                                                   : parse_protocol(o->protocol);
     if (protocol == Protocol::FixedModel && o->model.empty())
       throw std::invalid_argument("validate: --protocol fixed-model needs --model MODEL.json");
-    if (protocol == Protocol::Loso && !o->model.empty())
-      throw std::invalid_argument("validate: --model is only for --protocol fixed-model (LOSO trains its own)");
+    if (protocol != Protocol::FixedModel && !o->model.empty())
+      throw std::invalid_argument("validate: --model is only for --protocol fixed-model (loso and lodo train their own)");
+    if (protocol == Protocol::Lodo && o->data.size() < 2)
+      throw std::invalid_argument("validate: --protocol lodo needs at least two --data folders (one data set each)");
 
     ValidationConfig cfg;
     cfg.jobs = o->jobs;
@@ -136,6 +177,18 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.q_x *= o->q_scale;
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
+    if (!o->event_sensor.empty()) {
+      EventSensorConfig& es = cfg.run.event_sensor;
+      es.events = parse_event_kinds(o->event_sensor);
+      es.delay_s = o->sensor_delay_ms * 1e-3;
+      es.jitter_s = o->sensor_jitter_ms * 1e-3;
+      es.miss = o->sensor_miss;
+      es.false_rate_hz = o->sensor_false_hz;
+      es.seed = o->sensor_seed;
+      validate(es);
+      std::fprintf(stderr, "[validate] simulated foot sensor: %s, delay %.1f ms, jitter %.1f ms, miss %.2f, false %.2f Hz\n",
+                   to_string(es.events).c_str(), o->sensor_delay_ms, o->sensor_jitter_ms, es.miss, es.false_rate_hz);
+    }
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
     const EstimatorConfig& e = cfg.run.estimator;
     std::fprintf(stderr,
@@ -144,6 +197,7 @@ Command add_validate(CLI::App& app) {
                  to_string(protocol), o->input.c_str(), cfg.run.diff_cutoff_hz, to_string(e.formulation), e.window, e.q_v,
                  e.q_s, e.q_x, e.adapt_q_factor, cfg.baseline_q_factor, o->event_rule.c_str(), cfg.jobs);
 
+    if (protocol == Protocol::Lodo) return run_lodo_command(*o, cfg, t0);
     const Dataset data = load_dataset(o->data);
     std::fprintf(stderr, "[validate] %s\n", data.report.summary().c_str());
     ValidationResult res;

@@ -158,6 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         ev.leg = (b & 1) ? Leg::Right : Leg::Left;
         ev.event = static_cast<GaitEvent>((b >> 1) % kEvents);
         ev.t_s = (b & 0x80) ? in.special() : t + in.i8() * 0.005;
+        if (b & 0x40) ev.confidence = in.special();
         est.observe_event(ev);
         check_estimate(est);
         continue;

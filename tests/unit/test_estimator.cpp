@@ -203,7 +203,7 @@ TEST(Estimator, EventMeasurementsCorrectThePhase) {
       est.step(w.samples[i]);
       // A foot switch reports left IC when the true phase crosses an integer.
       if (with_events && i > 0 && std::floor(w.s_l[i]) > std::floor(w.s_l[i - 1])) {
-        EXPECT_TRUE(est.observe_event({w.samples[i].t_s, Leg::Left, GaitEvent::IC}));
+        EXPECT_EQ(est.observe_event({w.samples[i].t_s, Leg::Left, GaitEvent::IC}), EventVerdict::Accepted);
       }
       if (w.samples[i].t_s > 0.5 && w.samples[i].t_s < 1.5) err = std::max(err, std::abs(phase_error(est.estimate().s_l(), w.s_l[i])));
     }
@@ -217,7 +217,7 @@ TEST(Estimator, EventMeasurementsCorrectThePhase) {
 TEST(Estimator, EventMeasurementRefusedWhenNotTracking) {
   auto model = test_model(2);
   GaitEstimator est(model, EstimatorConfig{});
-  EXPECT_FALSE(est.observe_event({0.1, Leg::Right, GaitEvent::TO}));
+  EXPECT_EQ(est.observe_event({0.1, Leg::Right, GaitEvent::TO}), EventVerdict::NotTracking);
   EXPECT_EQ(est.events_rejected(), 1u);
 }
 
