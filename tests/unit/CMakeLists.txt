@@ -25,3 +25,5 @@ gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.
 # Inputs found by the fuzzers (tests/fuzz/regressions), with their expected outcome.
 gaitcast_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp)
 gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)
+gaitcast_add_test(test_sensed_events SOURCES test_sensed_events.cpp)
+gaitcast_add_test(test_event_sensor_validation SOURCES test_event_sensor_validation.cpp LIBS gaitcast_validation)

@@ -1,0 +1,125 @@
+// Sensed gait events (docs/method.md G8, G9): the screening verdicts, the bounded timing offsets,
+// and the simulated foot sensor's causality and rates. DDS-free, no ../shared.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "data/event_sensor_sim.hpp"
+#include "gait/sensed_events.hpp"
+
+namespace gaitcast {
+namespace {
+
+TEST(SensedEvents, EveryScreeningVerdict) {
+  SensedEventConfig cfg;
+  SensedEventTracker tr(cfg);
+  const double v = 1.0;  // 1 s strides
+  EXPECT_EQ(tr.screen({1.0, Leg::Left, GaitEvent::IC}, 1.0, v), EventVerdict::Accepted);
+  tr.accept({1.0, Leg::Left, GaitEvent::IC}, 0.0);
+  EXPECT_EQ(tr.screen({1.01, Leg::Left, GaitEvent::IC}, 1.1, v), EventVerdict::Duplicate);
+  EXPECT_EQ(tr.screen({0.9, Leg::Left, GaitEvent::IC}, 1.1, v), EventVerdict::OutOfOrder);
+  EXPECT_EQ(tr.screen({1.3, Leg::Left, GaitEvent::IC}, 1.3, v), EventVerdict::Implausible);  // 0.3 cycles later
+  EXPECT_EQ(tr.screen({2.0, Leg::Left, GaitEvent::IC}, 2.0, v), EventVerdict::Accepted);
+  EXPECT_EQ(tr.screen({1.3, Leg::Right, GaitEvent::IC}, 1.3, v), EventVerdict::Accepted);  // the other leg
+  EXPECT_EQ(tr.screen({1.3, Leg::Left, GaitEvent::TO}, 1.3, v), EventVerdict::Accepted);   // another kind
+  EXPECT_EQ(tr.screen({NAN, Leg::Left, GaitEvent::TO}, 1.3, v), EventVerdict::NonFinite);
+  EXPECT_EQ(tr.screen({1.3, Leg::Left, GaitEvent::TO, NAN}, 1.3, v), EventVerdict::NonFinite);
+  EXPECT_EQ(tr.screen({1.3, Leg::Left, GaitEvent::TO, 0.0}, 1.3, v), EventVerdict::Implausible);
+  EXPECT_EQ(tr.screen({1.3, Leg::Left, GaitEvent::TO, 1.5}, 1.3, v), EventVerdict::Implausible);
+  EXPECT_EQ(tr.screen({1.0, Leg::Left, GaitEvent::TO}, 1.0 + cfg.max_age_s + 0.01, v), EventVerdict::Late);
+  EXPECT_EQ(tr.screen({2.0, Leg::Left, GaitEvent::TO}, 2.0 - cfg.max_lead_s - 0.01, v), EventVerdict::Implausible);
+}
+
+TEST(SensedEvents, OffsetsFollowTheResidualWithinTheirBound) {
+  SensedEventConfig cfg;
+  SensedEventTracker tr(cfg);
+  for (int k = 0; k < 40; ++k) tr.accept({1.0 + k, Leg::Right, GaitEvent::TO}, 0.04);
+  EXPECT_NEAR(tr.offset(Leg::Right, GaitEvent::TO), 0.04, 1e-3);
+  EXPECT_EQ(tr.offset(Leg::Left, GaitEvent::TO), 0.0);  // per leg
+  for (int k = 0; k < 40; ++k) tr.accept({50.0 + k, Leg::Left, GaitEvent::IC}, -0.45);
+  EXPECT_DOUBLE_EQ(tr.offset(Leg::Left, GaitEvent::IC), -cfg.timing_max_cycles);
+  tr.restart();  // a re-initialization keeps the subject's timing, forgets the order history
+  EXPECT_NEAR(tr.offset(Leg::Right, GaitEvent::TO), 0.04, 1e-3);
+  EXPECT_TRUE(std::isnan(tr.last_time(Leg::Left, GaitEvent::IC)));
+  tr.reset();  // a new subject
+  EXPECT_EQ(tr.offset(Leg::Right, GaitEvent::TO), 0.0);
+  EXPECT_EQ(tr.used(), 0u);
+}
+
+TEST(SensedEvents, ConfigIsValidated) {
+  SensedEventConfig cfg;
+  cfg.gate_sigmas = 0.0;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+  cfg = {};
+  cfg.timing_max_cycles = 0.9;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+  EXPECT_NO_THROW(validate(SensedEventConfig{}));
+}
+
+std::vector<EventMark> regular_events(double T, int strides) {
+  std::vector<EventMark> ev;
+  for (int k = 0; k < strides; ++k) {
+    for (Leg leg : {Leg::Left, Leg::Right}) {
+      const double t0 = k * T + (leg == Leg::Right ? 0.5 * T : 0.0) + 0.1;
+      ev.push_back({t0, leg, GaitEvent::IC});
+      ev.push_back({t0 + 0.12 * T, leg, GaitEvent::FF});
+      ev.push_back({t0 + 0.62 * T, leg, GaitEvent::TO});
+    }
+  }
+  std::sort(ev.begin(), ev.end(), [](const EventMark& a, const EventMark& b) { return a.time_s < b.time_s; });
+  return ev;
+}
+
+TEST(EventSensorSim, StrictlyCausalWithTheRequestedKindsAndRates) {
+  const auto rec = regular_events(1.0, 200);
+  EventSensorConfig cfg;
+  cfg.events = parse_event_kinds("IC,TO");
+  cfg.delay_s = 0.010;
+  cfg.jitter_s = 0.005;
+  const auto out = simulate_event_sensor(rec, 0.0, 400.0, cfg, 3);
+  ASSERT_EQ(out.size(), 800u);  // every IC and TO of both legs, nothing else
+  double jitter_sq = 0.0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const SensedEvent& s = out[i];
+    EXPECT_NE(s.mark.event, GaitEvent::FF);
+    EXPECT_GE(s.arrival_s, s.mark.time_s);  // never before its own stamp
+    if (i > 0) EXPECT_GE(s.arrival_s, out[i - 1].arrival_s);
+    // The matching recorded event: arrival is its time + delay (or the later stamp).
+    const double k = std::round((s.mark.time_s - 0.1) / 0.5);
+    const double t_true = 0.1 + 0.5 * k + (s.mark.event == GaitEvent::TO ? 0.62 : 0.0);
+    const double err = s.mark.time_s - (std::abs(s.mark.time_s - t_true) < 0.1 ? t_true : t_true - 0.5);
+    EXPECT_LE(std::abs(err), 3 * cfg.jitter_s + 1e-9);
+    jitter_sq += err * err;
+  }
+  EXPECT_NEAR(std::sqrt(jitter_sq / out.size()), cfg.jitter_s, 0.0015);
+
+  cfg.miss = 0.25;
+  cfg.false_rate_hz = 0.5;
+  const auto lossy = simulate_event_sensor(rec, 0.0, 400.0, cfg, 3);
+  int real = 0, spurious = 0;
+  for (const SensedEvent& s : lossy) (s.spurious ? spurious : real)++;
+  EXPECT_NEAR(real, 600, 60);      // 800 x 0.75
+  EXPECT_NEAR(spurious, 400, 60);  // 0.5 Hz x 400 s x 2 legs
+  // Reproducible per stream, independent across streams.
+  EXPECT_EQ(simulate_event_sensor(rec, 0.0, 400.0, cfg, 3).size(), lossy.size());
+  EXPECT_NE(simulate_event_sensor(rec, 0.0, 400.0, cfg, 4)[0].mark.time_s, lossy[0].mark.time_s);
+}
+
+TEST(EventSensorSim, BadSettingsAreRefused) {
+  EXPECT_THROW(parse_event_kinds("IC,XX"), std::invalid_argument);
+  EXPECT_THROW(parse_event_kinds("IC,IC"), std::invalid_argument);
+  EXPECT_THROW(parse_event_kinds(""), std::invalid_argument);
+  EventSensorConfig cfg;
+  cfg.events = {GaitEvent::IC};
+  cfg.miss = 1.0;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+  cfg.miss = 0.0;
+  cfg.delay_s = -0.01;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+  cfg.delay_s = NAN;
+  EXPECT_THROW(validate(cfg), std::invalid_argument);
+  EXPECT_TRUE(simulate_event_sensor(regular_events(1.0, 5), 0.0, 10.0, EventSensorConfig{}, 0).empty());
+}
+
+}  // namespace
+}  // namespace gaitcast
