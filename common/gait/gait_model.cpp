@@ -101,4 +101,14 @@ GaitModel GaitModel::mean_only() const {
   return GaitModel(h, c, Eigen::MatrixXd(kModelEvents, 0), event_b_, event_available_, sigma2_0, st, provenance_);
 }
 
+GaitModel GaitModel::with_calibration(const UncertaintyCalibration& c) const {
+  auto ok = [](double f) { return std::isfinite(f) && f > 0.0 && f <= 100.0; };
+  bool good = ok(c.angle) && ok(c.velocity) && c.folds >= 0 && c.samples >= 0 && c.target > 0.0 && c.target < 1.0;
+  for (double f : c.event) good = good && ok(f);
+  if (!good) throw std::invalid_argument("calibration: every factor must be in (0, 100], target in (0, 1)");
+  GaitModel out = *this;
+  out.calibration_ = c;
+  return out;
+}
+
 }  // namespace gaitcast

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <cmath>
 #include <map>
 #include <string>
@@ -60,6 +61,18 @@ struct ModelTrainingStats {
   double total_variance = 0.0;             ///< trace of the weighted stride covariance (PPCA input)
 };
 
+/// Factors on the predicted standard deviations, learned by cross-validation on the training
+/// subjects so that 95 % intervals cover 95 % on people the model did not see (docs/method.md
+/// G10). All 1 (and folds 0) for an uncalibrated model.
+struct UncertaintyCalibration {
+  double angle = 1.0, velocity = 1.0;
+  std::array<double, kEvents> event{1.0, 1.0, 1.0, 1.0};  ///< IC, FF, HO, TO
+  int folds = 0;                 ///< cross-validation folds used; 0 = not calibrated
+  double target = 0.95;          ///< interval coverage the factors aim at
+  std::int64_t samples = 0;      ///< held-out predictions behind the factors
+  bool calibrated() const { return folds > 0; }
+};
+
 class GaitModel {
  public:
   GaitModel() = default;
@@ -101,8 +114,11 @@ class GaitModel {
   bool has_event(GaitEvent ev) const;
   double mean_event_phase(GaitEvent ev) const;
 
-  /// A mean-only copy (m = 0) for the paper's baseline comparison (Fig. 7).
+  /// A mean-only copy (m = 0) for the paper's baseline comparison (Fig. 7); uncalibrated.
   GaitModel mean_only() const;
+  const UncertaintyCalibration& calibration() const { return calibration_; }
+  /// A copy with these factors (G10). Throws std::invalid_argument on a factor outside (0, 100].
+  GaitModel with_calibration(const UncertaintyCalibration& c) const;
 
   const Eigen::MatrixXd& event_modes() const { return event_H_; }
   const Eigen::Vector3d& event_mean() const { return event_b_; }
@@ -118,6 +134,7 @@ class GaitModel {
   double sigma2_ = 1.0;
   ModelTrainingStats stats_;
   ModelProvenance provenance_;
+  UncertaintyCalibration calibration_;
 };
 
 }  // namespace gaitcast

@@ -122,6 +122,13 @@ std::string model_to_json(const GaitModel& model) {
                      {"created_utc", pv.created_utc},
                      {"tool_version", pv.tool_version},
                      {"filter", {{"cutoff_hz", pv.filter_cutoff_hz}, {"order", pv.filter_order}}}};
+  const auto& cal = model.calibration();
+  if (cal.calibrated()) {
+    json ev = json::object();
+    for (GaitEvent e : kAllEvents) ev[to_string(e)] = cal.event[static_cast<std::size_t>(e)];
+    j["calibration"] = {{"angle_std_scale", cal.angle}, {"velocity_std_scale", cal.velocity}, {"event_std_scale", ev},
+                        {"folds", cal.folds}, {"target", cal.target}, {"samples", cal.samples}};
+  }
   return j.dump(1);
 }
 
@@ -253,8 +260,21 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
   } catch (const json::exception& e) {
     r.fail("/provenance", std::string("malformed: ") + e.what());
   }
+  UncertaintyCalibration cal;  // optional: models from before G10 are uncalibrated
+  if (j.contains("calibration")) {
+    const json& cj = j["calibration"];
+    if (!cj.is_object()) r.fail("/calibration", "expected an object");
+    cal.angle = r.number(cj, "/calibration", "angle_std_scale");
+    cal.velocity = r.number(cj, "/calibration", "velocity_std_scale");
+    const json& ej = r.at(cj, "/calibration", "event_std_scale");
+    for (GaitEvent e : kAllEvents) cal.event[static_cast<std::size_t>(e)] = r.number(ej, "/calibration/event_std_scale", to_string(e));
+    cal.folds = count(r.at(cj, "/calibration", "folds"), "/calibration/folds");
+    cal.target = r.number(cj, "/calibration", "target");
+    cal.samples = count(r.at(cj, "/calibration", "samples"), "/calibration/samples");
+  }
   try {
-    return GaitModel(h, C, EH, Eb, avail, sigma2, st, pv);
+    const GaitModel model(h, C, EH, Eb, avail, sigma2, st, pv);
+    return cal.calibrated() ? model.with_calibration(cal) : model;
   } catch (const std::invalid_argument& e) {
     throw ModelFormatError(source + ": " + e.what());
   }

@@ -45,6 +45,7 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
   mm_.project(est.x.data() + kIdxLatent, proj);
   out.horizon_s = h;
   const double c2 = std::max(1.0, est.variance_scale);  // see GaitEstimate::variance_scale
+  const UncertaintyCalibration& cal = model_.calibration();  // G10: factors learned by cross-validation
   // Basis rows for orders -1..3 at the future phase and -1..0 at the current phase.
   std::array<double, 5 * 2 * kMaxHarmonics> fut_buf{};
   std::array<double, 2 * 2 * kMaxHarmonics> now_buf{};
@@ -80,7 +81,7 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
         row.noalias() = diff * Cj;
         for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
       }
-      jp.angle.std = std::sqrt(c2 * (quad(est, g.data()) + sigma2 * v * std::abs(h) / d));
+      jp.angle.std = cal.angle * std::sqrt(c2 * (quad(est, g.data()) + sigma2 * v * std::abs(h) / d));
 
       // Velocity, acceleration, jerk: v^(p+1) f^(p)(s_fut), p = 0, 1, 2.
       SignalPrediction* sig[3] = {&jp.velocity, &jp.acceleration, &jp.jerk};
@@ -98,7 +99,7 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
           for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
         }
         const double model_var = p == 0 ? v * v * sigma2 : 0.0;  // eq. (28)
-        sig[p]->std = std::sqrt(c2 * (quad(est, g.data()) + model_var));
+        sig[p]->std = (p == 0 ? cal.velocity : 1.0) * std::sqrt(c2 * (quad(est, g.data()) + model_var));
         vp *= v;
       }
     }
@@ -144,7 +145,8 @@ void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPre
         const int e = model_event_index(ev);
         for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = H(e, i) / v;
       }
-      et.std_s = std::sqrt(c2 * (quad(est, g.data()) + model_.event_noise_variance(ev) / (v * v)));
+      et.std_s = model_.calibration().event[static_cast<std::size_t>(ev)] *
+                 std::sqrt(c2 * (quad(est, g.data()) + model_.event_noise_variance(ev) / (v * v)));
     }
   }
 }

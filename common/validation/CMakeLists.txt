@@ -12,6 +12,7 @@ add_library(gaitcast_validation STATIC
   report_csv.cpp
   report_markdown.cpp
   lodo.cpp
+  calibration.cpp
   report_lodo.cpp
 )
 target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -26,7 +26,7 @@ std::vector<LodoFold> run_lodo(const std::vector<NamedDataset>& sets, const Vali
                                   sets[i].data.report.entries.end());
     }
     if (cfg.progress) cfg.progress("data set " + std::to_string(k + 1) + "/" + std::to_string(sets.size()) + ": held out " + fold.held_out);
-    auto model = std::make_shared<const GaitModel>(train_model(train, cfg.training));
+    auto model = std::make_shared<const GaitModel>(calibrated(train_model(train, cfg.training), train, cfg));
     fold.result = run_fixed_model(sets[k].data, model, cfg);
     fold.result.protocol = Protocol::Lodo;
     fold.result.model_path = "trained on the other data sets";
@@ -34,6 +34,7 @@ std::vector<LodoFold> run_lodo(const std::vector<NamedDataset>& sets, const Vali
     info.held_out = fold.held_out;
     for (std::size_t i = 0; i < sets[k].data.trials.size(); ++i) info.test.push_back(i);
     for (const auto& file : model->provenance().files) info.training_files.push_back(file.path);
+    info.calibration = model->calibration();
     fold.result.folds.push_back(std::move(info));
     fold.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     folds.push_back(std::move(fold));

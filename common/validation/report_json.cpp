@@ -79,6 +79,14 @@ json ratios_json(const ModelRun& lat, const ModelRun& base, int rule) {
   return j;
 }
 
+json calibration_json(const UncertaintyCalibration& c) {
+  if (!c.calibrated()) return nullptr;
+  json ev = json::object();
+  for (GaitEvent e : kAllEvents) ev[to_string(e)] = c.event[static_cast<std::size_t>(e)];
+  return {{"angle_std_scale", c.angle}, {"velocity_std_scale", c.velocity}, {"event_std_scale", ev}, {"folds", c.folds},
+          {"samples", c.samples}};
+}
+
 json event_sensor_json(const EventSensorConfig& s) {
   if (!s.enabled()) return nullptr;
   json events = json::array();
@@ -102,6 +110,7 @@ json config_json(const ValidationConfig& c) {
           {"training", {{"modes", c.training.modes}, {"points", c.training.points}, {"harmonics", c.training.harmonics}}},
           {"baseline_q_factor", c.baseline_q_factor},
           {"event_sensor", event_sensor_json(c.run.event_sensor)},
+          {"calibration", {{"folds", c.calibration.folds}, {"target", c.calibration.target}}},
           {"jobs", c.jobs}};
 }
 
@@ -146,6 +155,7 @@ json metrics_json(const ValidationResult& res) {
   j["modes"] = res.latent_modes;
   j["config"] = config_json(res.config);
   if (!res.model_path.empty()) j["model"] = res.model_path;
+  if (res.protocol != Protocol::Loso) j["model_calibration"] = calibration_json(res.model_calibration);
   j["wall_time_s"] = res.wall_s;
   json folds = json::array();
   for (const Fold& f : res.folds) {
@@ -153,7 +163,8 @@ json metrics_json(const ValidationResult& res) {
     for (const auto& p : f.training_files)
       if (subject_id_from_path(p) == f.held_out) ++leaked;
     folds.push_back({{"held_out", f.held_out}, {"train_trials", f.train.size()}, {"test_trials", f.test.size()},
-                     {"training_files", f.training_files.size()}, {"training_files_of_held_out_subject", leaked}});
+                     {"training_files", f.training_files.size()}, {"training_files_of_held_out_subject", leaked},
+                     {"calibration", calibration_json(f.calibration)}});
   }
   j["folds"] = folds;
   double delay = 0.0;

@@ -47,6 +47,21 @@ double quantile_sorted(const std::vector<double>& sorted, double p) {
   return sorted[lo] + a * (sorted[hi] - sorted[lo]);
 }
 
+double Coverage::scale_for(double target) const {
+  if (n == 0) return kNaN;
+  const double need = target * static_cast<double>(n);
+  std::int64_t cum = 0;
+  for (int b = 0; b < kBins + 2; ++b) {
+    cum += ratio_hist[static_cast<std::size_t>(b)];
+    if (static_cast<double>(cum) >= need) {
+      if (b == 0) return 1e-2;
+      if (b == kBins + 1) return 1e2;
+      return std::pow(10.0, -2.0 + 4.0 * b / kBins);
+    }
+  }
+  return 1e2;
+}
+
 double Coverage::fraction() const { return n > 0 ? static_cast<double>(inside) / static_cast<double>(n) : kNaN; }
 
 }  // namespace gaitcast::validation

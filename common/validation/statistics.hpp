@@ -3,6 +3,7 @@
 /// @brief Small, mergeable statistics used by the validation (paper §V): running moments for
 /// Table III, sample quantiles for the Fig. 6 box plots, and interval-coverage counters.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -36,17 +37,32 @@ double quantile_sorted(const std::vector<double>& sorted, double p);
 /// |predicted - measured| <= 1.96 sigma (calibration of the reported uncertainty).
 struct Coverage {
   static constexpr double kZ95 = 1.959963984540054;
+  /// Histogram of |error| / (kZ95 sigma) on a log scale, 10^-2..10^2 in kBins bins (plus one
+  /// below and one above): mergeable, and enough to find the factor on sigma that gives any
+  /// coverage (G10) to within 2.3 %.
+  static constexpr int kBins = 400;
   std::int64_t n = 0, inside = 0;
+  std::array<std::int64_t, kBins + 2> ratio_hist{};
   void add(double error, double sigma) {
     ++n;
     if (std::abs(error) <= kZ95 * sigma) ++inside;
+    const double ratio = std::abs(error) / (kZ95 * sigma);
+    int bin = kBins + 1;
+    if (ratio < 1e-2) bin = 0;
+    else if (ratio < 1e2) bin = 1 + std::min(kBins - 1, static_cast<int>((std::log10(ratio) + 2.0) / 4.0 * kBins));
+    ++ratio_hist[static_cast<std::size_t>(bin)];
   }
   void merge(const Coverage& o) {
     n += o.n;
     inside += o.inside;
+    for (std::size_t i = 0; i < ratio_hist.size(); ++i) ratio_hist[i] += o.ratio_hist[i];
   }
   /// NaN when empty.
   double fraction() const;
+  /// The factor f on sigma with which `target` of the errors fall inside the 95 % interval (the
+  /// upper edge of the bin where the cumulative count reaches it); NaN when empty, 100 when it
+  /// lies beyond the histogram.
+  double scale_for(double target) const;
 };
 
 }  // namespace gaitcast::validation

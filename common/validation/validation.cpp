@@ -151,6 +151,14 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
+GaitModel calibrated(const GaitModel& model, const Dataset& train, const ValidationConfig& cfg) {
+  if (cfg.calibration.folds == 0) return model;
+  CalibrationConfig cc = cfg.calibration;
+  cc.jobs = cfg.jobs;
+  const CalibrationResult cal = calibrate_uncertainty(train, cfg.training, cfg.run, cc);
+  return cal.factors.calibrated() ? model.with_calibration(cal.factors) : model;
+}
+
 const char* to_string(Protocol p) {
   switch (p) {
     case Protocol::Loso: return "loso";
@@ -205,8 +213,9 @@ ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg) {
   for (std::size_t f = 0; f < res.folds.size(); ++f) {
     Fold& fold = res.folds[f];
     const Dataset train = subset(data, fold.train);
-    auto latent = std::make_shared<const GaitModel>(train_model(train, cfg.training));
+    auto latent = std::make_shared<const GaitModel>(calibrated(train_model(train, cfg.training), train, cfg));
     auto baseline = std::make_shared<const GaitModel>(train_model(train, mean_cfg));
+    fold.calibration = latent->calibration();
     for (const auto& file : latent->provenance().files) fold.training_files.push_back(file.path);
     if (cfg.progress) {
       cfg.progress("fold " + std::to_string(f + 1) + "/" + std::to_string(res.folds.size()) + ": held out " +
@@ -225,6 +234,7 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   if (!model) throw std::invalid_argument("validate: null model");
   ValidationResult res = start_result(data, cfg, Protocol::FixedModel);
   res.latent_modes = model->modes();
+  res.model_calibration = model->calibration();
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());

@@ -16,6 +16,7 @@
 
 #include "data/trial_io.hpp"
 #include "gait/training.hpp"
+#include "validation/calibration.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
@@ -31,6 +32,9 @@ struct ValidationConfig {
   int jobs = 1;                     ///< worker threads; 1..64
   std::string figure_trial;         ///< trial name for Figs. 4-5; empty = the longest trial
   ProgressFn progress;              ///< called from any thread (serialized); may be empty
+  /// G10: each fold's model is calibrated by cross-validation over its own training subjects
+  /// (nested: the held-out subject or data set is never used). folds = 0 leaves them uncalibrated.
+  CalibrationConfig calibration;
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -40,6 +44,7 @@ struct Fold {
   std::vector<std::size_t> train, test;
   /// Files the fold's model was trained on (its provenance), filled by run_loso.
   std::vector<std::string> training_files;
+  UncertaintyCalibration calibration;  ///< of the fold's model (G10)
 };
 
 struct TrialInfo {
@@ -56,6 +61,7 @@ struct ValidationResult {
   Protocol protocol = Protocol::Loso;
   ValidationConfig config;  ///< as used (progress cleared)
   std::string model_path;   ///< fixed-model: the model file
+  UncertaintyCalibration model_calibration;  ///< fixed-model / lodo: the model's factors (G10)
   std::vector<TrialInfo> trials;
   std::vector<Fold> folds;
   int subjects = 0, strides = 0;
@@ -74,6 +80,10 @@ struct ValidationResult {
 std::vector<Fold> make_loso_folds(const Dataset& data);
 /// The trials at `indices`, with a report listing just those files.
 Dataset subset(const Dataset& data, const std::vector<std::size_t>& indices);
+
+/// `model` with the factors of calibrate_uncertainty() over `train` (G10), or unchanged when
+/// cfg.calibration.folds is 0 or calibration is not possible (fewer than 2 subjects).
+GaitModel calibrated(const GaitModel& model, const Dataset& train, const ValidationConfig& cfg);
 
 /// Throw std::invalid_argument on a bad config (naming the field).
 ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg);

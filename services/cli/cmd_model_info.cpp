@@ -38,6 +38,15 @@ nlohmann::json info_json(const GaitModel& m, const std::string& path) {
                      {"solver", pv.solver},
                      {"created_utc", pv.created_utc},
                      {"tool_version", pv.tool_version}};
+  const auto& c = m.calibration();
+  if (c.calibrated()) {
+    nlohmann::json ev = nlohmann::json::object();
+    for (GaitEvent e : kAllEvents) ev[to_string(e)] = c.event[static_cast<std::size_t>(e)];
+    j["calibration"] = {{"angle_std_scale", c.angle}, {"velocity_std_scale", c.velocity}, {"event_std_scale", ev},
+                        {"folds", c.folds}, {"target", c.target}, {"samples", c.samples}};
+  } else {
+    j["calibration"] = nullptr;
+  }
   return j;
 }
 }  // namespace
@@ -78,6 +87,13 @@ Command add_model_info(CLI::App& app) {
                 pv.solver.c_str(), pv.created_utc.c_str(), pv.tool_version.c_str());
     for (const auto& [reason, n] : pv.strides_rejected) std::printf("    strides rejected %d: %s\n", n, reason.c_str());
     std::printf("    %zu files hashed (sha256); %zu files rejected\n", pv.files.size(), pv.files_rejected.size());
+    const auto& c = m.calibration();
+    if (c.calibrated()) {
+      std::printf("  uncertainty calibration (%d folds, target %.2f): std x angle %.2f, velocity %.2f, IC %.2f, FF %.2f, HO %.2f, TO %.2f\n",
+                  c.folds, c.target, c.angle, c.velocity, c.event[0], c.event[1], c.event[2], c.event[3]);
+    } else {
+      std::printf("  uncertainty calibration: none (train with --calibration-folds > 0)\n");
+    }
     return 0;
   };
 }

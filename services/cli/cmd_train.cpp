@@ -8,6 +8,7 @@
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
 #include "gait/training.hpp"
+#include "validation/calibration.hpp"
 
 namespace gaitcast::cli {
 
@@ -18,6 +19,8 @@ Command add_train(CLI::App& app) {
     std::string out;
     TrainingConfig cfg;
     double event_weight = 50.0;
+    int calibration_folds = validation::CalibrationConfig{}.folds;
+    int jobs = 2;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
@@ -30,6 +33,10 @@ Command add_train(CLI::App& app) {
   sub->add_option("--cutoff-hz", o->cfg.filter.cutoff_hz, "Zero-lag low-pass cutoff, Hz")->capture_default_str();
   sub->add_option("--min-stride", o->cfg.strides.min_stride_s, "Shortest plausible stride, s")->capture_default_str();
   sub->add_option("--max-stride", o->cfg.strides.max_stride_s, "Longest plausible stride, s")->capture_default_str();
+  sub->add_option("--calibration-folds", o->calibration_folds,
+                  "Calibrate the predicted uncertainty by subject-grouped cross-validation (docs/method.md G10; 0 = off)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  sub->add_option("--jobs", o->jobs, "Worker threads for the calibration")->check(CLI::Range(1, 64))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     o->cfg.event_weight = {o->event_weight, o->event_weight, o->event_weight};
@@ -40,7 +47,24 @@ Command add_train(CLI::App& app) {
     TrainingReport report;
     const GaitModel model = train_model(data, o->cfg, &report,
                                         [](const std::string& msg) { std::fprintf(stderr, "[train] %s\n", msg.c_str()); });
-    save_model(model, o->out);
+    validation::CalibrationConfig cc;
+    cc.folds = o->calibration_folds;
+    cc.jobs = o->jobs;
+    validation::TrialRunConfig run;  // the estimator and predictor as deployed (Table II defaults)
+    run.filter = o->cfg.filter;
+    const auto cal = validation::calibrate_uncertainty(data, o->cfg, run, cc);
+    const GaitModel out = cal.factors.calibrated() ? model.with_calibration(cal.factors) : model;
+    if (cal.factors.calibrated()) {
+      const auto& f = cal.factors;
+      std::fprintf(stderr,
+                   "[train] uncertainty calibrated (%d folds, %lld held-out predictions): std x angle %.2f velocity %.2f, "
+                   "events IC %.2f FF %.2f HO %.2f TO %.2f (held-out 95 %% coverage before: angle %.3f velocity %.3f)\n",
+                   f.folds, static_cast<long long>(f.samples), f.angle, f.velocity, f.event[0], f.event[1], f.event[2],
+                   f.event[3], cal.angle.fraction(), cal.velocity.fraction());
+    } else {
+      std::fprintf(stderr, "[train] uncertainty NOT calibrated: %s\n", cal.skipped.c_str());
+    }
+    save_model(out, o->out);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s\n", report.summary().c_str());
     std::printf("model: m = %d, K = %d, sigma2 = %.4g -> %s (%.2f s)\n", model.modes(), model.harmonics(),

@@ -36,6 +36,7 @@ struct ValidateOpts {
   std::string event_sensor;
   double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
   std::uint64_t sensor_seed = 1;
+  int calibration_folds = validation::CalibrationConfig{}.folds;
   bool no_plots = false;
 };
 
@@ -140,6 +141,9 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_option("--calibration-folds", o->calibration_folds,
+                  "loso/lodo: calibrate each fold's uncertainty by cross-validation over its training subjects (0 = off)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
   sub->add_option("--event-sensor", o->event_sensor,
                   "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
   sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
@@ -177,6 +181,7 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.q_x *= o->q_scale;
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
+    cfg.calibration.folds = o->calibration_folds;
     if (!o->event_sensor.empty()) {
       EventSensorConfig& es = cfg.run.event_sensor;
       es.events = parse_event_kinds(o->event_sensor);

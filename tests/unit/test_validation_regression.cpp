@@ -30,6 +30,7 @@ struct Limits {
   double ic_abs_median_ms = 14.0, ic_iqr_ms = 21.0;
   double to_abs_median_ms = 20.0, to_iqr_ms = 33.0;
   double min_coverage_angle = 0.77, min_coverage_velocity = 0.82;
+  double max_coverage = 0.985;  // calibrated (G10): wider intervals than needed fail too
   double max_ratio_knee_velocity_a = 1.0;  // the latent variables must help (paper Fig. 7)
 };
 
@@ -77,6 +78,7 @@ TEST(ValidationRegression, LosoOnFourCmuSubjects) {
   EXPECT_LE(at(ev["TO"]["iqr_ms"]), lim.to_iqr_ms);
   EXPECT_GE(at(m["interval_coverage_95"]["angle"]), lim.min_coverage_angle);
   EXPECT_GE(at(m["interval_coverage_95"]["velocity"]), lim.min_coverage_velocity);
+  for (const char* k : {"angle", "velocity", "events"}) EXPECT_LE(at(m["interval_coverage_95"][k]), lim.max_coverage) << k;
   EXPECT_LE(at(m["ratios_latent_over_baseline"]["trajectory_std"]["knee"]["velocity"]["0.1"]),
             lim.max_ratio_knee_velocity_a);
 }

@@ -1,0 +1,108 @@
+#include "validation/calibration.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "validation/trial_truth.hpp"
+#include "validation/validation.hpp"
+
+namespace gaitcast::validation {
+
+namespace {
+
+struct Task {
+  std::size_t trial;
+  std::shared_ptr<const GaitModel> model;
+};
+
+double factor(const Coverage& c, const CalibrationConfig& cfg) {
+  if (c.n < cfg.min_samples) return 1.0;
+  return std::clamp(c.scale_for(cfg.target), cfg.min_factor, cfg.max_factor);
+}
+
+}  // namespace
+
+CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
+                                        const TrialRunConfig& run, const CalibrationConfig& cfg) {
+  if (cfg.folds < 0 || cfg.folds > 100) throw std::invalid_argument("calibration: folds must be in 0..100");
+  if (!(cfg.target > 0.5 && cfg.target < 1.0)) throw std::invalid_argument("calibration: target must be in (0.5, 1)");
+  if (cfg.jobs < 1 || cfg.jobs > 64) throw std::invalid_argument("calibration: jobs must be in 1..64");
+  CalibrationResult res;
+  const std::vector<std::string> ids = data.subjects();
+  if (cfg.folds == 0) {
+    res.skipped = "calibration off";
+    return res;
+  }
+  if (ids.size() < 2) {
+    res.skipped = "calibration needs at least 2 subjects, found " + std::to_string(ids.size());
+    return res;
+  }
+  // Subject-grouped folds: subject i goes to fold i mod K, so no subject is both trained and scored.
+  const int k_folds = std::min<int>(cfg.folds, static_cast<int>(ids.size()));
+  std::map<std::string, int> fold_of;
+  for (std::size_t i = 0; i < ids.size(); ++i) fold_of[ids[i]] = static_cast<int>(i) % k_folds;
+  std::vector<Task> tasks;
+  for (int f = 0; f < k_folds; ++f) {
+    std::vector<std::size_t> train, test;
+    for (std::size_t t = 0; t < data.trials.size(); ++t) (fold_of[data.trials[t].subject_id] == f ? test : train).push_back(t);
+    std::shared_ptr<const GaitModel> model;
+    try {
+      model = std::make_shared<const GaitModel>(train_model(subset(data, train), training));
+    } catch (const std::exception&) {
+      ++res.folds_failed;  // too few strides left: that fold is left out, counted
+      continue;
+    }
+    for (std::size_t t : test) tasks.push_back({t, model});
+  }
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  const int rule = static_cast<int>(run.predictor.rule);
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < tasks.size(); k = next++) {
+      TrialRunConfig rc = run;
+      rc.record_instants = rc.record_snapshots = false;
+      TrialRun tr;
+      try {
+        const TrialTruth truth(data.trials[tasks[k].trial], run.filter);
+        tr = run_trial(truth, static_cast<int>(tasks[k].trial), tasks[k].model, rc);
+      } catch (const std::exception&) {
+        continue;  // a trial validate would also report as failed
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      const MetricBlock& blk = tr.run.main;
+      res.angle.merge(blk.angle_coverage);
+      res.velocity.merge(blk.velocity_coverage);
+      for (const EventError& e : blk.events[static_cast<std::size_t>(rule)])
+        res.events[static_cast<std::size_t>(e.event)].add(e.predicted_s - e.t_event_s, e.std_s);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::min<int>(cfg.jobs, static_cast<int>(tasks.size())); ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  if (tasks.empty()) {
+    res.skipped = "calibration: no fold could be trained";
+    return res;
+  }
+  UncertaintyCalibration& c = res.factors;
+  c.folds = k_folds - res.folds_failed;
+  c.target = cfg.target;
+  c.angle = factor(res.angle, cfg);
+  c.velocity = factor(res.velocity, cfg);
+  c.samples = res.angle.n + res.velocity.n;
+  for (GaitEvent ev : kAllEvents) {
+    const Coverage& e = res.events[static_cast<std::size_t>(ev)];
+    c.event[static_cast<std::size_t>(ev)] = factor(e, cfg);
+    c.samples += e.n;
+  }
+  return res;
+}
+
+}  // namespace gaitcast::validation

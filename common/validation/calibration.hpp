@@ -1,0 +1,41 @@
+#pragma once
+/// @file calibration.hpp
+/// @brief Calibrated uncertainty (docs/method.md G10): factors on the predicted standard
+/// deviations of angles, velocities and event times, learned by cross-validation over the
+/// training subjects so that 95 % intervals cover 95 % of what happens on people the model did
+/// not see. Stored in the model file and applied by the predictor.
+
+#include <array>
+#include <string>
+
+#include "data/trial_io.hpp"
+#include "gait/gait_model.hpp"
+#include "gait/training.hpp"
+#include "validation/statistics.hpp"
+#include "validation/trial_runner.hpp"
+
+namespace gaitcast::validation {
+
+struct CalibrationConfig {
+  int folds = 5;             ///< subject-grouped folds (at most one per subject); 0 = off
+  double target = 0.95;      ///< coverage of the 95 % interval to aim at
+  double min_factor = 0.5, max_factor = 20.0;
+  std::int64_t min_samples = 30;  ///< fewer held-out predictions of a kind: its factor stays 1
+  int jobs = 1;
+};
+
+struct CalibrationResult {
+  UncertaintyCalibration factors;   ///< folds = 0 when skipped
+  std::string skipped;              ///< why it was not done (fewer than 2 subjects, off, ...)
+  Coverage angle, velocity;         ///< held-out coverage before the factors
+  std::array<Coverage, kEvents> events{};
+  int folds_failed = 0;             ///< folds whose training failed (left out)
+};
+
+/// Trains one model per fold on the other subjects, runs the fold's trials through the
+/// estimator with `run` (as validate does) and picks each factor so that `target` of the
+/// held-out errors fall inside 1.96 factor sigma. Throws std::invalid_argument on a bad config.
+CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
+                                        const TrialRunConfig& run, const CalibrationConfig& cfg);
+
+}  // namespace gaitcast::validation
