@@ -188,6 +188,7 @@ void GaitEstimator::start_initialization(bool diverged) {
   est_.diverged = diverged;
   ++est_.reinitializations;
   sensed_.restart();  // the same subject: keep its event timings (G9), forget the order history
+  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
   window_.clear();
   have_solution_ = false;
   have_scaling_ = false;
@@ -421,6 +422,7 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
   sensed_.count(verdict);
   est_.sensed_events_used = sensed_.used();
   est_.event_phase_offset = sensed_.offsets();
+  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
   return verdict;
 }
 

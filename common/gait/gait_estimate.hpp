@@ -9,6 +9,7 @@
 
 #include "gait/estimator_config.hpp"
 #include "gait/measurement_model.hpp"
+#include "gait/sensed_events.hpp"
 
 namespace gaitcast {
 
@@ -41,6 +42,8 @@ struct GaitEstimate {
   /// The subject's own event timing learned from sensed events, cycles added to s_ev (eq. 35;
   /// s_IC = 0), [leg][IC, FF, HO, TO] (docs/method.md G9); zero without sensors.
   std::array<std::array<double, kEvents>, kLegs> event_phase_offset{};
+  /// The sensor-only timing of each leg (G11): last sensed events and sensed stride durations.
+  std::array<SensedTiming, kLegs> sensed_timing{};
   std::uint64_t steps = 0;
   std::uint64_t reinitializations = 0;
 

@@ -111,6 +111,27 @@ void Predictor::predict_events(const GaitEstimate& est, EventPrediction& out) co
   predict_events(est, cfg_.rule, out);
 }
 
+namespace {
+
+/// G11: the foot sensor's own forecast (last sensed event of the kind + whole sensed strides)
+/// fused with the model's by inverse variance, when both refer to the same event.
+void fuse_sensed_timing(const SensedTiming& st, GaitEvent ev, double t_now, EventTiming& et) {
+  const double last = st.last_s[static_cast<std::size_t>(ev)];
+  const double T = st.stride_s;
+  if (!std::isfinite(last) || !std::isfinite(T) || !(T > 0.0) || !(et.std_s > 0.0)) return;
+  const double n = std::max(1.0, std::round((et.at_s - last) / T));
+  const double t_timer = last + n * T;
+  if (std::abs(t_timer - et.at_s) > 0.25 * T) return;  // not the same event: keep the model's
+  const double var_timer = n * n * st.stride_std_s * st.stride_std_s;
+  const double var_model = et.std_s * et.std_s;
+  const double w = var_timer / (var_timer + var_model);  // weight of the model
+  et.at_s = w * et.at_s + (1.0 - w) * t_timer;
+  et.time_to_s = et.at_s - t_now;
+  et.std_s = std::sqrt(var_model * var_timer / (var_model + var_timer));
+}
+
+}  // namespace
+
 void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPrediction& out) const {
   const int m = model_.modes();
   const double v = est.x(kIdxV);
@@ -147,6 +168,7 @@ void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPre
       }
       et.std_s = model_.calibration().event[static_cast<std::size_t>(ev)] *
                  std::sqrt(c2 * (quad(est, g.data()) + model_.event_noise_variance(ev) / (v * v)));
+      fuse_sensed_timing(est.sensed_timing[static_cast<std::size_t>(leg)], ev, est.t_s, et);
     }
   }
 }

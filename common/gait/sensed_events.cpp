@@ -61,6 +61,13 @@ EventVerdict SensedEventTracker::screen(const EventObservation& ev, double newes
 
 void SensedEventTracker::accept(const EventObservation& ev, double residual) {
   const auto leg = static_cast<std::size_t>(ev.leg), kind = static_cast<std::size_t>(ev.event);
+  // G11: a stride duration from consecutive sensed ICs (screen() already refused ones too close).
+  if (ev.event == GaitEvent::IC && !std::isnan(last_t_[leg][kind]) && ev.t_s - last_t_[leg][kind] < 5.0) {
+    auto& ring = interval_[leg];
+    if (intervals_[leg] == kIntervals) std::rotate(ring.begin(), ring.begin() + 1, ring.end());
+    else ++intervals_[leg];
+    ring[static_cast<std::size_t>(intervals_[leg] - 1)] = ev.t_s - last_t_[leg][kind];
+  }
   last_t_[leg][kind] = ev.t_s;
   // G9: a slow average of where this subject's sensed event falls in the model's phase; the
   // stride-to-stride part stays in the estimator's phase through the measurement itself.
@@ -81,6 +88,28 @@ void SensedEventTracker::reset() {
 
 void SensedEventTracker::restart() {
   for (auto& leg : last_t_) leg.fill(kNaN);
+  intervals_.fill(0);
+}
+
+SensedTiming SensedEventTracker::timing(Leg leg) const {
+  SensedTiming t;
+  const auto l = static_cast<std::size_t>(leg);
+  t.last_s = last_t_[l];
+  const int n = intervals_[l];
+  if (n == 0) return t;
+  const auto& ring = interval_[l];
+  const int recent = std::min(n, 3);
+  double sum = 0.0;
+  for (int i = n - recent; i < n; ++i) sum += ring[static_cast<std::size_t>(i)];
+  t.stride_s = sum / recent;
+  double mean = 0.0, sq = 0.0;
+  for (int i = 0; i < n; ++i) mean += ring[static_cast<std::size_t>(i)] / n;
+  for (int i = 0; i < n; ++i) sq += std::pow(ring[static_cast<std::size_t>(i)] - mean, 2);
+  // Until three intervals are known, assume the typical 3 % stride-to-stride variation; never
+  // below 1 % (a treadmill at constant speed still varies that much).
+  const double spread = n >= 3 ? std::sqrt(sq / (n - 1)) : 0.03 * t.stride_s;
+  t.stride_std_s = std::max(spread, 0.01 * t.stride_s);
+  return t;
 }
 
 }  // namespace gaitcast

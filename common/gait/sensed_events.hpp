@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "gait/gait_types.hpp"
 
@@ -33,6 +34,14 @@ enum class EventVerdict : std::uint8_t {
 };
 constexpr int kEventVerdicts = 9;
 const char* to_string(EventVerdict v);  ///< "accepted", "not_tracking", ...
+
+/// What the foot sensor alone says about one leg's coming events (docs/method.md G11).
+struct SensedTiming {
+  std::array<double, kEvents> last_s{kNoTime, kNoTime, kNoTime, kNoTime};  ///< last used stamp per kind
+  double stride_s = kNoTime;      ///< mean of the last (up to 3) sensed IC-to-IC intervals
+  double stride_std_s = kNoTime;  ///< their spread over the last (up to 5), floored
+  static constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
+};
 
 /// Checks and timing adaptation of sensed events (docs/method.md G8, G9).
 struct SensedEventConfig {
@@ -65,6 +74,8 @@ class SensedEventTracker {
   void count(EventVerdict v) { ++counts_[static_cast<int>(v)]; }
 
   double offset(Leg leg, GaitEvent ev) const;
+  /// The sensor-only timing of a leg (G11).
+  SensedTiming timing(Leg leg) const;
   /// Stamp of the last used event of that leg and kind; NaN when none.
   double last_time(Leg leg, GaitEvent ev) const {
     return last_t_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
@@ -81,6 +92,9 @@ class SensedEventTracker {
   SensedEventConfig cfg_;
   std::array<std::array<double, kEvents>, kLegs> last_t_{};  // NaN = none yet
   Offsets offset_{};
+  static constexpr int kIntervals = 5;
+  std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1
+  std::array<int, kLegs> intervals_{};
   std::array<std::uint64_t, kEventVerdicts> counts_{};
 };
 

@@ -133,5 +133,34 @@ TEST(Predictor, RejectsBadConfig) {
   EXPECT_THROW(parse_event_rule("soon"), std::invalid_argument);
 }
 
+/// G9 offsets move the event; G11 fuses the sensed timer by inverse variance, only for the same
+/// event, and never widens the interval.
+TEST(Predictor, SensedTimingShiftsAndFusesEventTimes) {
+  const GaitModel model = testing::make_random_model(3, 6, 4);
+  const Predictor pred(model);
+  GaitEstimate e = make_estimate(model, 1.0, 3.30, 0.5);
+  EventPrediction base, shifted, fused;
+  pred.predict_events(e, base);
+  const EventTiming& ic = base.legs[0][0];
+  e.event_phase_offset[0][0] = 0.02;  // G9: this subject's sensed IC comes 0.02 cycles later
+  pred.predict_events(e, shifted);
+  EXPECT_NEAR(shifted.legs[0][0].at_s - ic.at_s, 0.02, 1e-9);  // v = 1 Hz
+  EXPECT_NEAR(shifted.legs[1][0].at_s, base.legs[1][0].at_s, 1e-12);  // the other leg untouched
+
+  e.event_phase_offset[0][0] = 0.0;
+  SensedTiming& st = e.sensed_timing[0];
+  st.stride_s = 1.0;
+  st.stride_std_s = ic.std_s;  // as uncertain as the model: the midpoint
+  st.last_s[0] = ic.at_s - 1.0 + 0.06;  // the timer says 60 ms later
+  pred.predict_events(e, fused);
+  EXPECT_NEAR(fused.legs[0][0].at_s, ic.at_s + 0.03, 1e-9);
+  EXPECT_NEAR(fused.legs[0][0].std_s, ic.std_s / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(fused.legs[0][0].time_to_s, fused.legs[0][0].at_s - e.t_s, 1e-12);
+  st.last_s[0] = ic.at_s - 1.0 + 0.4;  // a different event (0.4 cycles off): the model's stands
+  pred.predict_events(e, fused);
+  EXPECT_NEAR(fused.legs[0][0].at_s, ic.at_s, 1e-12);
+  EXPECT_NEAR(fused.legs[0][0].std_s, ic.std_s, 1e-12);
+}
+
 }  // namespace
 }  // namespace gaitcast
