@@ -421,7 +421,9 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
   if (verdict == EventVerdict::Accepted) verdict = fuse_event(ev);
   sensed_.count(verdict);
   est_.sensed_events_used = sensed_.used();
-  est_.event_phase_offset = sensed_.offsets();
+  std::array<double, kEvents> model_phase{};
+  for (GaitEvent e : kAllEvents) model_phase[static_cast<std::size_t>(e)] = model_->has_event(e) ? model_->mean_event_phase(e) : 0.0;
+  est_.event_phase_offset = sensed_.offsets(model_phase);
   for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
   return verdict;
 }

@@ -71,9 +71,28 @@ void SensedEventTracker::accept(const EventObservation& ev, double residual) {
   last_t_[leg][kind] = ev.t_s;
   // G9: a slow average of where this subject's sensed event falls in the model's phase; the
   // stride-to-stride part stays in the estimator's phase through the measurement itself.
+  // A running mean over the first events (1/k), then the slow average: short walks learn it too.
   double& off = offset_[leg][kind];
-  off += cfg_.timing_rate * ev.confidence * (residual - off);
+  const double rate = std::max(cfg_.timing_rate, 1.0 / static_cast<double>(++offset_events_[leg][kind]));
+  off += rate * ev.confidence * (residual - off);
   off = std::clamp(off, -cfg_.timing_max_cycles, cfg_.timing_max_cycles);
+}
+
+SensedEventTracker::Offsets SensedEventTracker::offsets(const std::array<double, kEvents>& model_phase) const {
+  Offsets out = offset_;
+  constexpr auto kIC = static_cast<std::size_t>(GaitEvent::IC), kTO = static_cast<std::size_t>(GaitEvent::TO);
+  const double s_to = model_phase[kTO];
+  for (std::size_t leg = 0; leg < out.size(); ++leg) {
+    if (offset_events_[leg][kIC] == 0 || offset_events_[leg][kTO] == 0 || !(s_to > 0.0)) continue;
+    for (GaitEvent ev : {GaitEvent::FF, GaitEvent::HO}) {
+      const auto k = static_cast<std::size_t>(ev);
+      if (offset_events_[leg][k] > 0) continue;  // sensed itself
+      // G9: stance stretched between the sensed IC and TO; the event keeps its share of it.
+      const double share = std::clamp(model_phase[k] / s_to, 0.0, 1.0);
+      out[leg][k] = offset_[leg][kIC] + share * (offset_[leg][kTO] - offset_[leg][kIC]);
+    }
+  }
+  return out;
 }
 
 double SensedEventTracker::offset(Leg leg, GaitEvent ev) const {
@@ -83,6 +102,7 @@ double SensedEventTracker::offset(Leg leg, GaitEvent ev) const {
 void SensedEventTracker::reset() {
   restart();
   for (auto& leg : offset_) leg.fill(0.0);
+  for (auto& leg : offset_events_) leg.fill(0);
   counts_.fill(0);
 }
 

@@ -80,7 +80,10 @@ class SensedEventTracker {
   double last_time(Leg leg, GaitEvent ev) const {
     return last_t_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
   }
-  const Offsets& offsets() const { return offset_; }
+  /// The learned offsets; a kind never sensed (FF, HO with an IC,TO sensor) follows the stance
+  /// from the sensed IC and TO offsets in proportion to its model phase (G9). `model_phase` is
+  /// the model's mean s_ev per kind (IC = 0).
+  Offsets offsets(const std::array<double, kEvents>& model_phase) const;
   std::uint64_t used() const { return counts_[0]; }
   std::uint64_t counted(EventVerdict v) const { return counts_[static_cast<int>(v)]; }
   /// A new subject: forgets history, offsets and counts.
@@ -92,6 +95,7 @@ class SensedEventTracker {
   SensedEventConfig cfg_;
   std::array<std::array<double, kEvents>, kLegs> last_t_{};  // NaN = none yet
   Offsets offset_{};
+  std::array<std::array<int, kEvents>, kLegs> offset_events_{};  // events behind each offset
   static constexpr int kIntervals = 5;
   std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1
   std::array<int, kLegs> intervals_{};
