@@ -54,7 +54,7 @@ Kinematics compute_kinematics(const Trial& trial, const FilterConfig& cfg = {});
 
 struct StrideConfig {
   double min_stride_s = 0.6;  ///< shortest plausible stride time (IC to IC)
-  double max_stride_s = 2.5;  ///< longest plausible stride time
+  double max_stride_s = 4.0;  ///< longest plausible stride time (very slow walking: 2.7-3.6 s)
   /// Reject a stride that lacks FF, HO or TO although the trial has that event on that leg
   /// elsewhere (detection failed there). Data without FF/HO at all keeps its strides, with
   /// s_ff/s_ho absent.
