@@ -11,6 +11,12 @@ add_library(gaitcast_validation STATIC
   report_json.cpp
   report_csv.cpp
   report_markdown.cpp
+  peers/peer_baseline.cpp
+  peers/hip_peak_detector.cpp
+  peers/timer_peer.cpp
+  peers/adaptive_oscillator.cpp
+  peers/peer_training.cpp
+  peers/peer_runner.cpp
 )
 target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)
