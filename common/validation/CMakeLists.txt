@@ -17,6 +17,8 @@ add_library(gaitcast_validation STATIC
   peers/adaptive_oscillator.cpp
   peers/peer_training.cpp
   peers/peer_runner.cpp
+  peers/peer_validation.cpp
+  peers/peer_report.cpp
 )
 target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)

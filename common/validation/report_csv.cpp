@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
 
 namespace gaitcast::validation {
@@ -161,6 +162,7 @@ void write_csvs(const ValidationResult& res, const std::string& dir) {
   write_ratios(res, dir);
   write_instants(res, dir);
   write_snapshots_and_trials(res, dir);
+  write_peers_csv(res, dir);
 }
 
 }  // namespace gaitcast::validation

@@ -3,6 +3,7 @@
 // warm-up block, every event rule, the Fig. 7 ratios and the configuration echo.
 #include <cmath>
 
+#include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
 
 namespace gaitcast::validation {
@@ -132,6 +133,7 @@ json metrics_json(const ValidationResult& res) {
   base["warmup"] = block_json(res.baseline.warmup, rule);
   j["baseline"] = base;
   j["ratios_latent_over_baseline"] = ratios_json(res.latent, res.baseline, rule);
+  j["peers"] = peers_json(res, rule);
   j["reinitializations"] = res.latent.reinitializations;
   j["modes"] = res.latent_modes;
   j["config"] = config_json(res.config);

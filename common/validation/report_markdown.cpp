@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "validation/paper_reference.hpp"
+#include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
 
 namespace gaitcast::validation {
@@ -171,6 +172,7 @@ std::string report_markdown(const ValidationResult& res, const json& m) {
        "included), on this machine with " << cfg["jobs"] << " job(s); the paper reports 6 ms mean per instant for "
        "estimation + prediction.\n\n";
 
+  o << peers_markdown(m);
   o << "## Warm-up stride (excluded from the above)\n\n";
   const json& w = m["warmup"];
   o << w["instants"] << " locked instants. Knee velocity error std A/B/C: "

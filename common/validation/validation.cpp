@@ -18,10 +18,12 @@ struct Job {
   std::size_t trial = 0;
   int fold = -1;
   std::shared_ptr<const GaitModel> latent, baseline;
+  std::shared_ptr<const PeerSettings> peers;  ///< null: no peers for this trial
 };
 
 struct JobResult {
   std::optional<TrialRun> latent, baseline;
+  std::map<std::string, ModelRun> peers;
   int strides = 0;
   std::string failure;
 };
@@ -90,6 +92,8 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
         bc.estimator = base_est;
         bc.record_instants = bc.record_snapshots = false;
         r.baseline = run_trial(truth, static_cast<int>(job.trial), job.baseline, bc);
+        if (job.peers)
+          r.peers = run_trial_peers(*job.peers, truth, static_cast<int>(job.trial), r.latent->warmup_end_s, *job.latent, {});
       } catch (const std::exception& e) {
         r.failure = e.what();
       }
@@ -124,6 +128,8 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
     res.strides += r.strides;
     res.latent.merge(r.latent->run);
     res.baseline.merge(r.baseline->run);
+    if (cfg.peers.enabled && res.peers.not_run.empty() && !jobs[k].peers) ++res.peers.trials_without_fit;
+    merge_peer_runs(res.peers, r.peers);
     res.instants.insert(res.instants.end(), r.latent->instants.begin(), r.latent->instants.end());
     res.snapshots.insert(res.snapshots.end(), r.latent->snapshots.begin(), r.latent->snapshots.end());
   }
@@ -200,12 +206,13 @@ ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg) {
     auto latent = std::make_shared<const GaitModel>(train_model(train, cfg.training));
     auto baseline = std::make_shared<const GaitModel>(train_model(train, mean_cfg));
     for (const auto& file : latent->provenance().files) fold.training_files.push_back(file.path);
+    const auto peers = cfg.peers.enabled ? fit_fold_peers(train, *latent, cfg.peers, static_cast<int>(f), res.peers) : nullptr;
     if (cfg.progress) {
       cfg.progress("fold " + std::to_string(f + 1) + "/" + std::to_string(res.folds.size()) + ": held out " +
                    fold.held_out + " (" + std::to_string(fold.test.size()) + " trials), trained on " +
                    std::to_string(fold.train.size()) + " trials");
     }
-    for (std::size_t t : fold.test) jobs.push_back({t, static_cast<int>(f), latent, baseline});
+    for (std::size_t t : fold.test) jobs.push_back({t, static_cast<int>(f), latent, baseline, peers});
   }
   run_jobs(data, jobs, cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -220,8 +227,9 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
+  if (cfg.peers.enabled) res.peers.not_run = "fixed-model has no training trials to fit the peers on (G7-G8: training folds only)";
   std::vector<Job> jobs;
-  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline});
+  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline, nullptr});
   const auto t0 = std::chrono::steady_clock::now();
   run_jobs(data, jobs, cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

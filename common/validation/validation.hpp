@@ -16,6 +16,7 @@
 
 #include "data/trial_io.hpp"
 #include "gait/training.hpp"
+#include "validation/peers/peer_validation.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
@@ -31,6 +32,7 @@ struct ValidationConfig {
   int jobs = 1;                     ///< worker threads; 1..64
   std::string figure_trial;         ///< trial name for Figs. 4-5; empty = the longest trial
   ProgressFn progress;              ///< called from any thread (serialized); may be empty
+  PeerValidationConfig peers;       ///< the peer baselines (timer, adaptive oscillators), LOSO only
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -67,6 +69,7 @@ struct ValidationResult {
   int figure_trial = -1;
   int latent_modes = 0;
   double wall_s = 0;
+  PeerResults peers;  ///< the peer baselines, scored like the latent model
 };
 
 /// One fold per subject (sorted by id); each test set holds that subject's trials, each training

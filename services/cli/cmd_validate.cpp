@@ -31,7 +31,7 @@ struct ValidateOpts {
   int modes = TrainingConfig{}.modes;
   double q_scale = 1.0, baseline_q_factor = 0.1, diff_cutoff_hz = 15.0;
   double adapt_q_factor = EstimatorConfig{}.adapt_q_factor;
-  bool no_plots = false;
+  bool no_plots = false, no_peers = false;
 };
 
 /// Runs the figure script that CMake copies next to this binary; never fails the command.
@@ -112,6 +112,7 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_flag("--no-peers", o->no_peers, "Do not run the peer baselines (timer, adaptive oscillators)");
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
@@ -125,6 +126,7 @@ Command add_validate(CLI::App& app) {
     cfg.jobs = o->jobs;
     cfg.baseline_q_factor = o->baseline_q_factor;
     cfg.figure_trial = o->figure_trial;
+    cfg.peers.enabled = !o->no_peers;
     cfg.training.modes = o->modes;
     cfg.run.input = parse_input_mode(o->input);
     cfg.run.diff_cutoff_hz = o->diff_cutoff_hz;

@@ -21,7 +21,7 @@ gaitcast_add_test(test_predictor SOURCES test_predictor.cpp)
 gaitcast_add_test(test_validation_metrics SOURCES test_validation_metrics.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_loso SOURCES test_loso.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_training SOURCES test_training.cpp)
-gaitcast_add_test(test_peers SOURCES test_peers_timer.cpp test_peers_oscillator.cpp LIBS gaitcast_validation)
+gaitcast_add_test(test_peers SOURCES test_peers_timer.cpp test_peers_oscillator.cpp test_peers_validation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.cpp LIBS gaitcast_validation)
 # Inputs found by the fuzzers (tests/fuzz/regressions), with their expected outcome.
 gaitcast_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp)

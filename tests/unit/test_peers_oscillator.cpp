@@ -61,7 +61,9 @@ TEST(AdaptiveOscillator, SensedIcSetsTheOffset) {
     double e = p.phase[0] - s;
     e -= std::round(e);
     worst = std::max(worst, std::abs(e));
-    if (s > 0.05 && s < 0.85) EXPECT_NEAR(p.next_event_s[0][0] - t, (1.0 - s) * T, 0.03) << "t = " << t;
+    if (s > 0.05 && s < 0.85) {
+      EXPECT_NEAR(p.next_event_s[0][0] - t, (1.0 - s) * T, 0.03) << "t = " << t;
+    }
     ++checked;
   }
   EXPECT_GT(checked, 900);
