@@ -227,9 +227,13 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
-  if (cfg.peers.enabled) res.peers.not_run = "fixed-model has no training trials to fit the peers on (G7-G8: training folds only)";
+  std::shared_ptr<const PeerSettings> peers;
+  if (cfg.peers.enabled && cfg.peers.fixed_model_training)
+    peers = fit_fold_peers(*cfg.peers.fixed_model_training, *model, cfg.peers, -1, res.peers);
+  else if (cfg.peers.enabled)
+    res.peers.not_run = "fixed-model without --peer-train-data: no training trials to fit the peers on (G21-G22)";
   std::vector<Job> jobs;
-  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline, nullptr});
+  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline, peers});
   const auto t0 = std::chrono::steady_clock::now();
   run_jobs(data, jobs, cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

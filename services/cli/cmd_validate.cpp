@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 using namespace gaitcast::validation;
 
 struct ValidateOpts {
-  std::vector<std::string> data;
+  std::vector<std::string> data, peer_train_data;
   std::string protocol, model, out, input = "causal", formulation = "condensed", event_rule = "grace";
   std::string figure_trial;
   int jobs = 1;
@@ -113,12 +113,17 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
   sub->add_flag("--no-peers", o->no_peers, "Do not run the peer baselines (timer, adaptive oscillators)");
+  sub->add_option("--peer-train-data", o->peer_train_data,
+                  "fixed-model: folder(s) of trials to fit the peers on (normally the model's training data)")
+      ->expected(1, -1);
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
                                                   : parse_protocol(o->protocol);
     if (protocol == Protocol::FixedModel && o->model.empty())
       throw std::invalid_argument("validate: --protocol fixed-model needs --model MODEL.json");
+    if (protocol == Protocol::Loso && !o->peer_train_data.empty())
+      throw std::invalid_argument("validate: --peer-train-data is only for --protocol fixed-model (LOSO fits the peers per fold)");
     if (protocol == Protocol::Loso && !o->model.empty())
       throw std::invalid_argument("validate: --model is only for --protocol fixed-model (LOSO trains its own)");
 
@@ -148,6 +153,10 @@ Command add_validate(CLI::App& app) {
 
     const Dataset data = load_dataset(o->data);
     std::fprintf(stderr, "[validate] %s\n", data.report.summary().c_str());
+    if (!o->peer_train_data.empty() && cfg.peers.enabled) {
+      cfg.peers.fixed_model_training = std::make_shared<const Dataset>(load_dataset(o->peer_train_data));
+      std::fprintf(stderr, "[validate] peer training data: %s\n", cfg.peers.fixed_model_training->report.summary().c_str());
+    }
     ValidationResult res;
     if (protocol == Protocol::Loso) {
       res = run_loso(data, cfg);

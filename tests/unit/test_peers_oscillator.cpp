@@ -1,4 +1,4 @@
-// The adaptive-oscillator peer (docs/method.md G8) on synthetic walks with known truth.
+// The adaptive-oscillator peer (docs/method.md G22) on synthetic walks with known truth.
 #include <gtest/gtest.h>
 
 #include "peer_test_util.hpp"

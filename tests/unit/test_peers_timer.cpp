@@ -1,4 +1,4 @@
-// The timer peer (docs/method.md G7, G9) on synthetic walks with known truth.
+// The timer peer (docs/method.md G21, G23) on synthetic walks with known truth.
 #include <gtest/gtest.h>
 
 #include "peer_test_util.hpp"

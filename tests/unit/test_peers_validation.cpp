@@ -122,6 +122,12 @@ TEST_F(PeersInValidation, FixedModelSaysWhyThePeersDidNotRun) {
   const json m = metrics_json(res);
   EXPECT_TRUE(m["peers"]["not_run"].is_string());
   EXPECT_FALSE(m["peers"].contains("timer"));
+  // With training trials for the peers (--peer-train-data) they are fitted once and run.
+  cfg.peers.fixed_model_training = std::make_shared<const Dataset>(subset(*data_, {2, 3, 4, 5}));
+  const json m2 = metrics_json(run_fixed_model(subset(*data_, {0}), model, cfg));
+  EXPECT_FALSE(m2["peers"].contains("not_run"));
+  EXPECT_EQ(m2["peers"]["fits"].size(), 1u);
+  EXPECT_GT(m2["peers"]["adaptive_oscillator"]["events"]["IC"]["n"].get<int>(), 5);
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ void OscillatorPool::step(double dt_s, double theta, bool adapt_omega) {
   const double F = theta - estimate();
   double sum_alpha = 0.0;
   for (double a : alpha_) sum_alpha += a;
-  // G8: Σα floored so the coupling stays bounded while the amplitudes are still being learned.
+  // G22: Σα floored so the coupling stays bounded while the amplitudes are still being learned.
   const double g = F / std::max(sum_alpha, cfg_.min_amplitude_rad);
   const double dphi1 = cfg_.nu * g * std::cos(phi_[0]);  // Ronsse 2011: ν_ω = ν_φ = ν
   for (std::size_t i = 0; i < phi_.size(); ++i) {
@@ -82,7 +82,7 @@ void AdaptiveOscillatorPeer::on_sample(double t_s, const Vector6& angles_rad) {
     const double hip = angles_rad(channel(leg, Joint::Hip));
     if (!std::isfinite(hip)) continue;  // a dropped channel: the oscillator keeps running
     OscillatorPool& p = pools_[static_cast<std::size_t>(leg)];
-    // G8: ω held for the first stride while α and φ settle; adapting it from the first sample
+    // G22: ω held for the first stride while α and φ settle; adapting it from the first sample
     // let the start-up misfit drag ω onto a subharmonic (measured on synthetic walks).
     if (first) p.reset(hip);
     else p.step(t_s - t_last_, hip, t_s - t_first_ >= cfg_.omega_hold_s);
@@ -113,7 +113,7 @@ bool AdaptiveOscillatorPeer::predict(double t_s, PeerPrediction& out) const {
     out.phase[l] = p;
     for (GaitEvent ev : kAllEvents) {
       const auto k = static_cast<std::size_t>(ev);
-      // Last occurrence of s̄_E before now in phase, then the same grace rule as the timer (G9).
+      // Last occurrence of s̄_E before now in phase, then the same grace rule as the timer (G23).
       const double t_last_ev = t_s - frac(p - cfg_.mean_event_phase[k]) * T;
       out.next_event_s[l][k] = next_occurrence_s(t_last_ev, T, t_s, kPeerGrace);
     }

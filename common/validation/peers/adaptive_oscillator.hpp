@@ -1,7 +1,7 @@
 #pragma once
 /// @file adaptive_oscillator.hpp
 /// @brief Phase from the hip angle with a pool of adaptive-frequency oscillators (Ronsse et al.
-/// 2011, Yan et al. 2017; docs/method.md G8): each leg's hip angle is learned as a Fourier
+/// 2011, Yan et al. 2017; docs/method.md G22): each leg's hip angle is learned as a Fourier
 /// series whose fundamental phase φ₁ is the gait phase up to a constant offset.
 ///
 ///   θ̂ = α₀ + Σᵢ αᵢ sin φᵢ,  F = θ − θ̂
@@ -23,10 +23,10 @@ struct OscillatorConfig {
   double eta = 2.0;             ///< η, learning rate of the amplitudes, 1/s (tuned likewise)
   double omega0_rad_s = 2.0 * 3.14159265358979323846 / 1.1;  ///< initial ω: the training mean stride
   double alpha1_init_rad = 0.3; ///< initial α₁ (the rest start at 0), rad
-  double omega_min_rad_s = 2.0 * 3.14159265358979323846 / 4.0;  ///< ω kept in [min, max] (G8)
+  double omega_min_rad_s = 2.0 * 3.14159265358979323846 / 4.0;  ///< ω kept in [min, max] (G22)
   double omega_max_rad_s = 2.0 * 3.14159265358979323846 / 0.4;
-  double omega_hold_s = 1.1;        ///< ω frozen this long after the first sample (G8): one mean stride
-  double min_amplitude_rad = 0.02;  ///< floor of Σα in the coupling terms (G8), rad
+  double omega_hold_s = 1.1;        ///< ω frozen this long after the first sample (G22): one mean stride
+  double min_amplitude_rad = 0.02;  ///< floor of Σα in the coupling terms (G22), rad
   double ic_phase_offset = 0.0;     ///< mean φ₁/2π at IC on the training folds, cycles
   bool sensed_ic = false;           ///< correct the offset at each sensed IC
   std::array<double, kEvents> mean_event_phase{};  ///< s̄_E (IC: 0), from the fold model

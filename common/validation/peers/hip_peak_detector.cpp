@@ -17,7 +17,7 @@ bool HipPeakDetector::step(double t_s, double hip_rad, double& t_peak_s) {
       return false;
     }
     if (hip_rad > extreme_ - cfg_.hysteresis_rad) return false;
-    rising_ = false;  // G7: fell one hysteresis below the maximum -> the maximum was the peak
+    rising_ = false;  // G21: fell one hysteresis below the maximum -> the maximum was the peak
     const double peak = t_extreme_;
     extreme_ = hip_rad;
     t_extreme_ = t_s;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file hip_peak_detector.hpp
-/// @brief Causal detector of the hip flexion peak in late swing (docs/method.md G7): the
+/// @brief Causal detector of the hip flexion peak in late swing (docs/method.md G21): the
 /// timer's kinematic stand-in for an IC sensor. A peak is confirmed once the angle has fallen
 /// `hysteresis_rad` below its running maximum, so it is known `detection delay` after it happened.
 

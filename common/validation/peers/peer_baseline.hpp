@@ -1,6 +1,6 @@
 #pragma once
 /// @file peer_baseline.hpp
-/// @brief What exoskeleton controllers use instead of gaitcast (docs/method.md G7–G9,
+/// @brief What exoskeleton controllers use instead of gaitcast (docs/method.md G21–G23,
 /// /work/shared/docs/peer-baselines.md): methods that see the same joint angles and the same
 /// sensed events at the same instants, so `gaitcast validate` can score them with its own code.
 ///
@@ -40,10 +40,10 @@ class PeerBaseline {
 };
 
 /// Smallest t_last + k·period (k >= 1) not earlier than t_now − grace·period: an event overdue
-/// by less than the grace is reported as just overdue, as gaitcast's `grace` rule does (G9).
+/// by less than the grace is reported as just overdue, as gaitcast's `grace` rule does (G23).
 double next_occurrence_s(double t_last_s, double period_s, double t_now_s, double grace);
 
-/// Grace fraction shared by the peers; the same 0.1 cycle as PredictorConfig::grace (G9).
+/// Grace fraction shared by the peers; the same 0.1 cycle as PredictorConfig::grace (G23).
 constexpr double kPeerGrace = 0.1;
 
 }  // namespace gaitcast::validation

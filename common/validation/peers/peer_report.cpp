@@ -104,7 +104,7 @@ json peers_json(const ValidationResult& res, int rule) {
   for (GaitEvent ev : kAllEvents)
     if (res.config.peers.sensed[static_cast<std::size_t>(ev)]) sensed.push_back(to_string(ev));
   j["sensed_events"] = sensed;
-  j["kinematic_ic_rule"] = "hip flexion peak in late swing (5 deg hysteresis, causal) + offset learned per fold (G7)";
+  j["kinematic_ic_rule"] = "hip flexion peak in late swing (5 deg hysteresis, causal) + offset learned per fold (G21)";
   j["trials_without_fit"] = pr.trials_without_fit;
   for (const std::string& name : peer_names()) {
     const auto it = pr.runs.find(name);
@@ -135,7 +135,7 @@ std::string peers_markdown(const json& m) {
   if (!m.contains("peers")) return "";
   const json& p = m["peers"];
   std::ostringstream o;
-  o << "## Peer baselines (what exoskeleton controllers use instead; docs/method.md G7–G9)\n\n";
+  o << "## Peer baselines (what exoskeleton controllers use instead; docs/method.md G21–G23)\n\n";
   if (p.contains("not_run")) {
     o << "Not run: " << p["not_run"].get<std::string>() << ".\n\n";
     return o.str();

@@ -22,7 +22,7 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/// G7: IC − hip flexion peak, median over every causally detected peak of the training trials
+/// G21: IC − hip flexion peak, median over every causally detected peak of the training trials
 /// with a true IC of that leg within ±0.4 mean strides.
 double learn_ic_offset(const Dataset& train, const HipPeakDetectorConfig& det, double stride_s, int& pairs) {
   std::vector<double> d;
@@ -138,7 +138,7 @@ PeerSettings train_peers(const Dataset& train, const GaitModel& model, const std
   base.oscillators = cfg.oscillators;
   base.mean_event_phase = timing;
   base.omega_hold_s = std::min(stride_s, 10.0);
-  // G8: ω bounded to the training strides with margin (1/0.6 faster, 1.6x slower): outside it
+  // G22: ω bounded to the training strides with margin (1/0.6 faster, 1.6x slower): outside it
   // the pool has locked onto a harmonic, not a walking frequency.
   const ModelTrainingStats& st = model.stats();
   if (st.stride_time_min_s > 0.0 && st.stride_time_max_s >= st.stride_time_min_s) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file peer_training.hpp
 /// @brief Fits the peers' free constants on a fold's training trials only (docs/method.md
-/// G7–G8): the timer's hip-peak-to-IC offset, the oscillators' initial ω and α₁, their phase
+/// G21–G22): the timer's hip-peak-to-IC offset, the oscillators' initial ω and α₁, their phase
 /// offset at IC, and ν, η from a small grid by the phase RMSE on the training trials.
 
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file peer_validation.hpp
 /// @brief The peers inside a `gaitcast validate` run: fitted per LOSO fold on that fold's
-/// training trials (docs/method.md G7–G8), run over every held-out trial at gaitcast's instants
+/// training trials (docs/method.md G21–G22), run over every held-out trial at gaitcast's instants
 /// with the same sensed events, scored with gaitcast's scoring and merged in trial order.
 
 #include <map>
@@ -18,6 +18,9 @@ struct PeerValidationConfig {
   bool enabled = true;               ///< run the peers (`--no-peers` turns them off)
   PeerTrainingConfig training;       ///< grids and detector settings
   std::array<bool, kEvents> sensed{};  ///< events a foot sensor delivers (all false: none)
+  /// fixed-model only: the trials to fit the peers on (`--peer-train-data`, normally the data
+  /// the model was trained on); null = the peers are not run, there being nothing to fit on.
+  std::shared_ptr<const Dataset> fixed_model_training;
 };
 
 /// What was fitted for one fold (or why nothing was).

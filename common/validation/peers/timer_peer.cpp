@@ -53,7 +53,7 @@ void TimerPeer::on_sample(double t_s, const Vector6& angles_rad) {
     double t_peak = 0.0;
     const double hip = angles_rad(channel(leg, Joint::Hip));
     if (std::isfinite(hip) && s.detector.step(t_s, hip, t_peak)) {
-      s.pending_ic_s = t_peak + cfg_.ic_offset_s;  // G7: IC = hip flexion peak + learned offset
+      s.pending_ic_s = t_peak + cfg_.ic_offset_s;  // G21: IC = hip flexion peak + learned offset
       s.pending = true;
     }
     // An IC estimate becomes the "last IC" once its time is reached (it may lie ahead of the

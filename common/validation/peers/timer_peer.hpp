@@ -1,11 +1,11 @@
 #pragma once
 /// @file timer_peer.hpp
-/// @brief The exoskeleton controllers' usual practice (docs/method.md G7): time the next event
+/// @brief The exoskeleton controllers' usual practice (docs/method.md G21): time the next event
 /// from the last one and the mean of the last strides.
 ///
 /// Per leg: stride T̄ = mean of the last `strides_mean` IC→IC durations of that leg; next E =
 /// last E + T̄ for a sensed E, last IC + s̄_E·T̄ otherwise (s̄_E: the fold model's mean event
-/// timing, eq. 35 with x* = 0), both advanced by whole strides past the grace (G9); phase =
+/// timing, eq. 35 with x* = 0), both advanced by whole strides past the grace (G23); phase =
 /// (t − last IC)/T̄ clipped to [0, 1). ICs come from a foot sensor when IC is sensed, else from
 /// the hip flexion peak + a fixed offset learned on the training folds. No prediction until each
 /// leg has `min_strides` strides.
