@@ -93,7 +93,8 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
         bc.record_instants = bc.record_snapshots = false;
         r.baseline = run_trial(truth, static_cast<int>(job.trial), job.baseline, bc);
         if (job.peers)
-          r.peers = run_trial_peers(*job.peers, truth, static_cast<int>(job.trial), r.latent->warmup_end_s, *job.latent, {});
+          r.peers = run_trial_peers(*job.peers, truth, static_cast<int>(job.trial), r.latent->warmup_end_s,
+                                    r.latent->input_delay_s, *job.latent, {});
       } catch (const std::exception& e) {
         r.failure = e.what();
       }

@@ -8,7 +8,7 @@
 namespace gaitcast::validation {
 
 ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, std::vector<ArrivingEvent> sensed,
-                  double warmup_end_s, const std::array<bool, kEvents>& model_has) {
+                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s) {
   const Trial& trial = truth.trial();
   std::stable_sort(sensed.begin(), sensed.end(),
                    [](const ArrivingEvent& a, const ArrivingEvent& b) { return a.arrival_s < b.arrival_s; });
@@ -24,19 +24,20 @@ ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, 
     for (; next < sensed.size() && sensed[next].arrival_s <= t; ++next) peer.on_sensed_event(sensed[next].event);
     peer.on_sample(t, trial.angles_rad.row(i).transpose());
     if (i == 0) continue;  // gaitcast's instants start at the second sample
-    const bool warm = t < warmup_end_s;
+    const double tq = t - input_delay_s;  // the time gaitcast's estimate after this sample refers to
+    const bool warm = tq < warmup_end_s;
     const std::string prefix = warm ? "warmup_" : "";
     if (warm) ++run.excluded["instants_in_warmup"];
     EventSnapshot snap;
-    snap.t_s = t;
-    snap.locked = peer.predict(t, p);
+    snap.t_s = tq;
+    snap.locked = peer.predict(tq, p);
     if (!snap.locked) {
       ++run.excluded[prefix + "instants_without_prediction"];
     } else {
       ever = true;
       MetricBlock& blk = warm ? run.warmup : run.main;
       ++blk.instants;
-      score_phase(truth, t, p.phase[0], p.phase[1], blk, run.excluded, prefix);
+      score_phase(truth, tq, p.phase[0], p.phase[1], blk, run.excluded, prefix);
       for (int r = 0; r < kRules; ++r)  // a peer has one rule: the same values under both keys
         for (int l = 0; l < kLegs; ++l)
           for (int k = 0; k < kEvents; ++k) {

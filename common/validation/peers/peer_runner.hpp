@@ -4,9 +4,10 @@
 /// (validation/scoring.hpp): phase against the IC-interpolated phase at every instant, events
 /// from the last prediction at or before t_event − 0.2 s, warm-up stride apart.
 ///
-/// Instants are the trial's samples from the second on (gaitcast's first sample only starts
-/// its differentiator); an instant where the peer has no prediction is counted
-/// (`instants_without_prediction`), its events as `events_not_locked`.
+/// Instants are gaitcast's: after each sample from the second on (the first only starts
+/// gaitcast's differentiator), at the time gaitcast's estimate refers to, t − input_delay_s, so
+/// both have seen the same samples when queried. An instant where the peer has no prediction is
+/// counted (`instants_without_prediction`), its events as `events_not_locked`.
 
 #include <memory>
 #include <vector>
@@ -26,6 +27,6 @@ struct ArrivingEvent {
 /// `sensed` in any order (sorted here by arrival); `model_has`: events the fold model has
 /// (others are excluded and counted, as for gaitcast).
 ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, std::vector<ArrivingEvent> sensed,
-                  double warmup_end_s, const std::array<bool, kEvents>& model_has);
+                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s = 0.0);
 
 }  // namespace gaitcast::validation

@@ -26,15 +26,15 @@ std::shared_ptr<const PeerSettings> fit_fold_peers(const Dataset& train, const G
 }
 
 std::map<std::string, ModelRun> run_trial_peers(const PeerSettings& ps, const TrialTruth& truth, int trial_index,
-                                                double warmup_end_s, const GaitModel& model,
+                                                double warmup_end_s, double input_delay_s, const GaitModel& model,
                                                 const std::vector<ArrivingEvent>& sensed) {
   std::array<bool, kEvents> has{};
   for (GaitEvent ev : kAllEvents) has[static_cast<std::size_t>(ev)] = model.has_event(ev);
   std::map<std::string, ModelRun> out;
   TimerPeer timer(ps.timer);
-  out[timer.name()] = run_peer(timer, truth, trial_index, sensed, warmup_end_s, has);
+  out[timer.name()] = run_peer(timer, truth, trial_index, sensed, warmup_end_s, has, input_delay_s);
   AdaptiveOscillatorPeer ao(ps.oscillator);
-  out[ao.name()] = run_peer(ao, truth, trial_index, sensed, warmup_end_s, has);
+  out[ao.name()] = run_peer(ao, truth, trial_index, sensed, warmup_end_s, has, input_delay_s);
   return out;
 }
 

@@ -48,7 +48,7 @@ std::shared_ptr<const PeerSettings> fit_fold_peers(const Dataset& train, const G
 /// Runs every peer over one trial. `sensed`: the events the foot sensor delivers in this trial
 /// with their arrival times, exactly those gaitcast gets (empty without a sensor).
 std::map<std::string, ModelRun> run_trial_peers(const PeerSettings& ps, const TrialTruth& truth, int trial_index,
-                                                double warmup_end_s, const GaitModel& model,
+                                                double warmup_end_s, double input_delay_s, const GaitModel& model,
                                                 const std::vector<ArrivingEvent>& sensed);
 
 /// Merges one trial's peer runs into the totals.
