@@ -11,6 +11,8 @@ add_library(gaitcast_validation STATIC
   report_json.cpp
   report_csv.cpp
   report_markdown.cpp
+  lodo.cpp
+  report_lodo.cpp
   peers/peer_baseline.cpp
   peers/hip_peak_detector.cpp
   peers/timer_peer.cpp

@@ -94,7 +94,8 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
         r.baseline = run_trial(truth, static_cast<int>(job.trial), job.baseline, bc);
         if (job.peers)
           r.peers = run_trial_peers(*job.peers, truth, static_cast<int>(job.trial), r.latent->warmup_end_s,
-                                    r.latent->input_delay_s, *job.latent, {});
+                                    r.latent->input_delay_s, *job.latent,
+                                    peer_sensed_events(trial, cfg.run.event_sensor, static_cast<int>(job.trial)));
       } catch (const std::exception& e) {
         r.failure = e.what();
       }
@@ -158,12 +159,20 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
-const char* to_string(Protocol p) { return p == Protocol::Loso ? "loso" : "fixed-model"; }
+const char* to_string(Protocol p) {
+  switch (p) {
+    case Protocol::Loso: return "loso";
+    case Protocol::FixedModel: return "fixed-model";
+    case Protocol::Lodo: return "lodo";
+  }
+  return "unknown";
+}
 
 Protocol parse_protocol(const std::string& text) {
   if (text == "loso") return Protocol::Loso;
   if (text == "fixed-model") return Protocol::FixedModel;
-  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model)");
+  if (text == "lodo") return Protocol::Lodo;
+  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, lodo)");
 }
 
 std::vector<Fold> make_loso_folds(const Dataset& data) {
@@ -207,7 +216,7 @@ ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg) {
     auto latent = std::make_shared<const GaitModel>(train_model(train, cfg.training));
     auto baseline = std::make_shared<const GaitModel>(train_model(train, mean_cfg));
     for (const auto& file : latent->provenance().files) fold.training_files.push_back(file.path);
-    const auto peers = cfg.peers.enabled ? fit_fold_peers(train, *latent, cfg.peers, static_cast<int>(f), res.peers) : nullptr;
+    const auto peers = cfg.peers.enabled ? fit_fold_peers(train, *latent, cfg.peers, cfg.run.event_sensor, static_cast<int>(f), res.peers) : nullptr;
     if (cfg.progress) {
       cfg.progress("fold " + std::to_string(f + 1) + "/" + std::to_string(res.folds.size()) + ": held out " +
                    fold.held_out + " (" + std::to_string(fold.test.size()) + " trials), trained on " +
@@ -230,7 +239,7 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
   std::shared_ptr<const PeerSettings> peers;
   if (cfg.peers.enabled && cfg.peers.fixed_model_training)
-    peers = fit_fold_peers(*cfg.peers.fixed_model_training, *model, cfg.peers, -1, res.peers);
+    peers = fit_fold_peers(*cfg.peers.fixed_model_training, *model, cfg.peers, cfg.run.event_sensor, -1, res.peers);
   else if (cfg.peers.enabled)
     res.peers.not_run = "fixed-model without --peer-train-data: no training trials to fit the peers on (G21-G22)";
   std::vector<Job> jobs;

@@ -97,6 +97,36 @@ TEST_F(PeersInValidation, GaitcastNumbersDoNotDependOnThePeers) {
   EXPECT_EQ(b["peers"]["not_run"], "disabled (--no-peers)");
 }
 
+// With a simulated foot sensor the peers get exactly gaitcast's reports (misses and false
+// reports included: the same draws), and the timer, timing from sensed ICs and TOs of a
+// sensor that misses nothing, predicts those events to within the sensor's jitter.
+TEST_F(PeersInValidation, SensedEventsAreThoseGaitcastGets) {
+  ValidationConfig cfg = small_config();
+  cfg.run.event_sensor.events = {GaitEvent::IC, GaitEvent::TO};
+  cfg.run.event_sensor.delay_s = 0.02;
+  cfg.run.event_sensor.jitter_s = 0.005;
+  cfg.run.event_sensor.miss = 0.2;
+  cfg.run.event_sensor.false_rate_hz = 0.3;
+  const json m = metrics_json(run_loso(*data_, cfg));
+  const json& p = m["peers"];
+  EXPECT_EQ(p["sensor_kinds"], json::array({"IC", "TO"}));
+  const std::int64_t reported = m["sensed_events"]["reported"].get<std::int64_t>();
+  EXPECT_GT(reported, 50);
+  for (const char* name : {"timer", "adaptive_oscillator"}) {
+    EXPECT_EQ(p[name]["sensed_events"]["reported"].get<std::int64_t>(), reported) << name;
+    EXPECT_GT(p[name]["sensed_events"]["delivered"].get<std::int64_t>(), reported * 9 / 10) << name;
+  }
+
+  cfg.run.event_sensor.miss = 0.0;
+  cfg.run.event_sensor.false_rate_hz = 0.0;
+  const json clean = metrics_json(run_loso(*data_, cfg))["peers"]["timer"];
+  for (const char* ev : {"IC", "TO"}) {
+    EXPECT_GT(clean["events"][ev]["n"].get<int>(), 10) << ev;
+    EXPECT_LT(std::abs(clean["events"][ev]["median_ms"].get<double>()), 25.0) << ev;
+  }
+  EXPECT_LT(clean["phase_rmse_pct"].get<double>(), 4.0);
+}
+
 TEST_F(PeersInValidation, ReportTableAndCsv) {
   const test::TempFolder out;
   write_outputs(*with_, out.path().string());

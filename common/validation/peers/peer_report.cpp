@@ -73,6 +73,9 @@ json peer_json(const ModelRun& peer, const ModelRun& gc, int rule) {
   json ex = json::object();
   for (const auto& [k, n] : peer.excluded) ex[k] = n;
   j["excluded"] = ex;
+  json se = json::object();
+  for (const auto& [k, n] : peer.sensed_events) se[k] = n;
+  j["sensed_events"] = se;
   j["warmup"] = {{"instants", peer.warmup.instants}, {"phase_rmse_pct", peer.warmup.phase_rmse_pct()}};
   return j;
 }
@@ -101,9 +104,8 @@ json peers_json(const ValidationResult& res, int rule) {
   if (!pr.not_run.empty()) j["not_run"] = pr.not_run;
   if (!res.config.peers.enabled) j["not_run"] = "disabled (--no-peers)";
   json sensed = json::array();
-  for (GaitEvent ev : kAllEvents)
-    if (res.config.peers.sensed[static_cast<std::size_t>(ev)]) sensed.push_back(to_string(ev));
-  j["sensed_events"] = sensed;
+  for (GaitEvent ev : res.config.run.event_sensor.events) sensed.push_back(to_string(ev));
+  j["sensor_kinds"] = sensed;
   j["kinematic_ic_rule"] = "hip flexion peak in late swing (5 deg hysteresis, causal) + offset learned per fold (G21)";
   j["trials_without_fit"] = pr.trials_without_fit;
   for (const std::string& name : peer_names()) {
@@ -142,8 +144,8 @@ std::string peers_markdown(const json& m) {
   }
   o << "Same instants, same scoring: events 0.2 s ahead from the last prediction at or before t_event − 0.2 s, "
        "phase against the IC-interpolated phase, warm-up stride apart. Sensed events: "
-    << (p["sensed_events"].empty() ? std::string("none (timer ICs from the ") + "hip flexion peak + learned offset)"
-                                   : p["sensed_events"].dump())
+    << (p["sensor_kinds"].empty() ? std::string("none (timer ICs from the hip flexion peak + learned offset)")
+                                  : p["sensor_kinds"].dump() + ", the same reports gaitcast gets")
     << ". Cells: median / IQR (n), ms.\n\n";
   o << "| method | IC | FF | HO | TO | phase RMSE, % | instants scored | instants without prediction |\n"
        "|---|---|---|---|---|---|---|---|\n";

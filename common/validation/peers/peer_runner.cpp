@@ -48,8 +48,11 @@ ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, 
     snaps.push_back(snap);
   }
   score_events(trial.events, trial_index, model_has, snaps, warmup_end_s, run);
+  // The same counters as gaitcast's run (trial_runner.cpp), so the two can be compared.
+  run.sensed_events["reported"] += static_cast<std::int64_t>(sensed.size());
+  run.sensed_events["delivered"] += static_cast<std::int64_t>(next);
   const std::int64_t rejected = peer.events_rejected();
-  if (rejected > 0) run.excluded["sensed_events_rejected"] += rejected;
+  if (rejected > 0) run.sensed_events["rejected_by_peer"] += rejected;
   run.trials_never_locked = ever ? 0 : 1;
   return run;
 }

@@ -12,12 +12,29 @@ const std::vector<std::string>& peer_names() {
   return names;
 }
 
+std::array<bool, kEvents> sensed_kinds(const EventSensorConfig& sensor) {
+  std::array<bool, kEvents> out{};
+  for (GaitEvent ev : sensor.events) out[static_cast<std::size_t>(ev)] = true;
+  return out;
+}
+
+std::vector<ArrivingEvent> peer_sensed_events(const Trial& trial, const EventSensorConfig& sensor, int trial_index) {
+  std::vector<ArrivingEvent> out;
+  if (!sensor.enabled() || trial.samples() == 0) return out;
+  const std::vector<SensedEvent> reports = simulate_event_sensor(
+      trial.events, trial.time_s(0), trial.time_s(trial.samples() - 1), sensor, static_cast<std::uint64_t>(trial_index));
+  out.reserve(reports.size());
+  for (const SensedEvent& r : reports) out.push_back({{r.mark.time_s, r.mark.leg, r.mark.event}, r.arrival_s});
+  return out;
+}
+
 std::shared_ptr<const PeerSettings> fit_fold_peers(const Dataset& train, const GaitModel& model,
-                                                   const PeerValidationConfig& cfg, int fold, PeerResults& out) {
+                                                   const PeerValidationConfig& cfg, const EventSensorConfig& sensor,
+                                                   int fold, PeerResults& out) {
   PeerFoldInfo info;
   info.fold = fold;
   try {
-    info.settings = std::make_shared<const PeerSettings>(train_peers(train, model, cfg.sensed, cfg.training));
+    info.settings = std::make_shared<const PeerSettings>(train_peers(train, model, sensed_kinds(sensor), cfg.training));
   } catch (const std::exception& e) {
     info.failure = e.what();
   }

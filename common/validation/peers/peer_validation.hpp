@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "data/event_sensor_sim.hpp"
 #include "validation/peers/peer_runner.hpp"
 #include "validation/peers/peer_training.hpp"
 
@@ -17,7 +18,6 @@ namespace gaitcast::validation {
 struct PeerValidationConfig {
   bool enabled = true;               ///< run the peers (`--no-peers` turns them off)
   PeerTrainingConfig training;       ///< grids and detector settings
-  std::array<bool, kEvents> sensed{};  ///< events a foot sensor delivers (all false: none)
   /// fixed-model only: the trials to fit the peers on (`--peer-train-data`, normally the data
   /// the model was trained on); null = the peers are not run, there being nothing to fit on.
   std::shared_ptr<const Dataset> fixed_model_training;
@@ -42,8 +42,16 @@ const std::vector<std::string>& peer_names();
 
 /// Fits the peers of fold `fold`; on failure the reason is kept and null returned (the fold's
 /// trials then count in trials_without_fit instead of crashing the run).
+/// `sensor`: the run's simulated foot sensor (the kinds it reports decide how the peers fit).
 std::shared_ptr<const PeerSettings> fit_fold_peers(const Dataset& train, const GaitModel& model,
-                                                   const PeerValidationConfig& cfg, int fold, PeerResults& out);
+                                                   const PeerValidationConfig& cfg, const EventSensorConfig& sensor,
+                                                   int fold, PeerResults& out);
+
+/// Which event kinds the sensor reports.
+std::array<bool, kEvents> sensed_kinds(const EventSensorConfig& sensor);
+/// The reports gaitcast's estimator gets in this trial (trial_runner.cpp draws them with the same
+/// call: recorded events, trial span, sensor config, stream = trial index), for the peers.
+std::vector<ArrivingEvent> peer_sensed_events(const Trial& trial, const EventSensorConfig& sensor, int trial_index);
 
 /// Runs every peer over one trial. `sensed`: the events the foot sensor delivers in this trial
 /// with their arrival times, exactly those gaitcast gets (empty without a sensor).
