@@ -88,6 +88,16 @@ void print_summary(const nlohmann::json& m) {
   std::printf("phase RMSE %.2f %%; coverage angle %.3f velocity %.3f events %.3f; step p50 %.0f us p99 %.0f us\n",
               f(m["phase_rmse_pct"]), f(m["interval_coverage_95"]["angle"]), f(m["interval_coverage_95"]["velocity"]),
               f(m["interval_coverage_95"]["events"]), f(m["step_time_us"]["p50"]), f(m["step_time_us"]["p99"]));
+  const nlohmann::json& p = m["peers"];
+  if (p.contains("not_run")) std::printf("peers: not run (%s)\n", p["not_run"].get<std::string>().c_str());
+  for (const char* name : {"timer", "adaptive_oscillator"}) {
+    if (!p.contains(name)) continue;
+    const nlohmann::json& q = p[name];
+    const nlohmann::json ic = q["events"].contains("IC") ? q["events"]["IC"] : nlohmann::json::object();
+    std::printf("peer %s: phase RMSE %.2f %%, IC median %.1f ms IQR %.1f ms n %d, %lld instants without prediction\n",
+                name, f(q["phase_rmse_pct"]), f(ic.value("median_ms", nlohmann::json())), f(ic.value("iqr_ms", nlohmann::json())),
+                ic.value("n", 0), static_cast<long long>(q["instants_without_prediction"].get<std::int64_t>()));
+  }
 }
 
 int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::chrono::steady_clock::time_point t0) {
@@ -204,6 +214,7 @@ Command add_validate(CLI::App& app) {
                  to_string(protocol), o->input.c_str(), cfg.run.diff_cutoff_hz, to_string(e.formulation), e.window, e.q_v,
                  e.q_s, e.q_x, e.adapt_q_factor, cfg.baseline_q_factor, o->event_rule.c_str(), cfg.jobs);
 
+    std::fprintf(stderr, "[validate] peer baselines: %s\n", cfg.peers.enabled ? "timer, adaptive_oscillator" : "off (--no-peers)");
     if (protocol == Protocol::Lodo) return run_lodo_command(*o, cfg, t0);
     const Dataset data = load_dataset(o->data);
     std::fprintf(stderr, "[validate] %s\n", data.report.summary().c_str());

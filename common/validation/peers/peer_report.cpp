@@ -108,6 +108,10 @@ json peers_json(const ValidationResult& res, int rule) {
   j["sensor_kinds"] = sensed;
   j["kinematic_ic_rule"] = "hip flexion peak in late swing (5 deg hysteresis, causal) + offset learned per fold (G21)";
   j["trials_without_fit"] = pr.trials_without_fit;
+  const PeerTrainingConfig& tc = res.config.peers.training;
+  j["training"] = {{"nu_grid", tc.nu_grid}, {"eta_grid", tc.eta_grid}, {"oscillators", tc.oscillators},
+                   {"detector_hysteresis_rad", tc.detector_hysteresis_rad},
+                   {"detector_min_interval_strides", tc.detector_min_interval_strides}};
   for (const std::string& name : peer_names()) {
     const auto it = pr.runs.find(name);
     if (it != pr.runs.end()) j[name] = peer_json(it->second, res.latent, rule);
