@@ -104,3 +104,48 @@ TEST(AdaptiveOscillator, BadConfigIsRefusedWithTheKey) {
 
 }  // namespace
 }  // namespace gaitcast::validation
+
+namespace gaitcast::validation {
+namespace {
+
+// Strictly causal through the scoring harness: changing the walk after t0, and the sensed
+// events arriving after t0, leaves every instant's predictions up to t0 unchanged.
+TEST(Peers, PredictionsDependOnlyOnThePast) {
+  const SynthTrial st = peer_test::normal_walk("pcausal", 5, 20.0);
+  Trial changed = st.trial;
+  const double t0 = 12.0;
+  for (Eigen::Index i = 0; i < changed.samples(); ++i)
+    if (changed.time_s(i) > t0) changed.angles_rad.row(i) *= 0.5;
+  std::array<bool, kEvents> ic_to{true, false, false, true};
+  std::vector<ArrivingEvent> sensed = peer_test::sensed_events(st.trial, ic_to, 0.02);
+  std::vector<ArrivingEvent> altered = sensed;
+  for (ArrivingEvent& e : altered)
+    if (e.arrival_s > t0 + 0.1) e.event.t_s -= 0.15, e.arrival_s -= 0.1;  // still arriving after t0
+  TimerConfig tc;
+  tc.sensed = ic_to;
+  tc.mean_event_phase = {0.0, 0.13, 0.42, 0.62};
+  OscillatorConfig oc;
+  oc.sensed_ic = true;
+  oc.mean_event_phase = tc.mean_event_phase;
+  const std::array<bool, kEvents> has{true, true, true, true};
+  auto snapshots = [&](const Trial& tr, const std::vector<ArrivingEvent>& ev, bool timer) {
+    const TrialTruth truth(tr, FilterConfig{});
+    std::vector<EventSnapshot> snaps;
+    TimerPeer tp(tc);
+    AdaptiveOscillatorPeer ap(oc);
+    run_peer(timer ? static_cast<PeerBaseline&>(tp) : ap, truth, 0, ev, 1.0, has, 0.018, &snaps);
+    std::vector<double> out;
+    for (const EventSnapshot& s : snaps)
+      if (s.t_s <= t0 - 0.018 && s.locked)
+        for (int l = 0; l < kLegs; ++l) out.insert(out.end(), {s.at_s[0][l][0], s.at_s[0][l][3]});
+    return out;
+  };
+  for (bool timer : {true, false}) {
+    const std::vector<double> a = snapshots(st.trial, sensed, timer), b = snapshots(changed, altered, timer);
+    EXPECT_GT(a.size(), 2000u);
+    EXPECT_EQ(a, b) << (timer ? "timer" : "adaptive_oscillator");
+  }
+}
+
+}  // namespace
+}  // namespace gaitcast::validation

@@ -8,7 +8,8 @@
 namespace gaitcast::validation {
 
 ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, std::vector<ArrivingEvent> sensed,
-                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s) {
+                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s,
+                  std::vector<EventSnapshot>* snapshots_out) {
   const Trial& trial = truth.trial();
   std::stable_sort(sensed.begin(), sensed.end(),
                    [](const ArrivingEvent& a, const ArrivingEvent& b) { return a.arrival_s < b.arrival_s; });
@@ -48,6 +49,7 @@ ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, 
     snaps.push_back(snap);
   }
   score_events(trial.events, trial_index, model_has, snaps, warmup_end_s, run);
+  if (snapshots_out) *snapshots_out = snaps;
   // The same counters as gaitcast's run (trial_runner.cpp), so the two can be compared.
   run.sensed_events["reported"] += static_cast<std::int64_t>(sensed.size());
   run.sensed_events["delivered"] += static_cast<std::int64_t>(next);

@@ -14,6 +14,7 @@
 
 #include "validation/metrics.hpp"
 #include "validation/peers/peer_baseline.hpp"
+#include "validation/scoring.hpp"
 #include "validation/trial_truth.hpp"
 
 namespace gaitcast::validation {
@@ -26,7 +27,9 @@ struct ArrivingEvent {
 
 /// `sensed` in any order (sorted here by arrival); `model_has`: events the fold model has
 /// (others are excluded and counted, as for gaitcast).
+/// `snapshots_out`, when given, receives every instant's event predictions (for tests).
 ModelRun run_peer(PeerBaseline& peer, const TrialTruth& truth, int trial_index, std::vector<ArrivingEvent> sensed,
-                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s = 0.0);
+                  double warmup_end_s, const std::array<bool, kEvents>& model_has, double input_delay_s = 0.0,
+                  std::vector<EventSnapshot>* snapshots_out = nullptr);
 
 }  // namespace gaitcast::validation
