@@ -12,6 +12,7 @@ add_library(gaitcast_validation STATIC
   report_csv.cpp
   report_markdown.cpp
   lodo.cpp
+  calibration.cpp
   report_lodo.cpp
   peers/peer_baseline.cpp
   peers/hip_peak_detector.cpp
