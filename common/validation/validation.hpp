@@ -17,6 +17,7 @@
 #include "data/trial_io.hpp"
 #include "gait/training.hpp"
 #include "validation/calibration.hpp"
+#include "validation/peers/peer_validation.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
@@ -35,6 +36,7 @@ struct ValidationConfig {
   /// G10: each fold's model is calibrated by cross-validation over its own training subjects
   /// (nested: the held-out subject or data set is never used). folds = 0 leaves them uncalibrated.
   CalibrationConfig calibration;
+  PeerValidationConfig peers;       ///< the peer baselines (timer, adaptive oscillators), fitted on the training folds
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -73,6 +75,7 @@ struct ValidationResult {
   int figure_trial = -1;
   int latent_modes = 0;
   double wall_s = 0;
+  PeerResults peers;  ///< the peer baselines, scored like the latent model
 };
 
 /// One fold per subject (sorted by id); each test set holds that subject's trials, each training
