@@ -60,7 +60,10 @@ GaitEstimator::GaitEstimator(std::shared_ptr<const GaitModel> model, const Estim
       I_n_(Eigen::MatrixXd::Identity(n_, n_)),
       sensed_(cfg_.sensed) {
   const int m = model_->modes();
-  lower_ << cfg_.v_min, -HUGE_VAL, cfg_.ds_min, Eigen::VectorXd::Constant(m, -cfg_.latent_bound);
+  // G12: Table II's v_min, lowered to 10 % below the slowest trained stride when the model has
+  // seen slower walking than that bound allows (never below 0.1 Hz).
+  const double v_floor = std::max(0.1, std::min(cfg_.v_min, 0.9 / model_->stats().stride_time_max_s));
+  lower_ << v_floor, -HUGE_VAL, cfg_.ds_min, Eigen::VectorXd::Constant(m, -cfg_.latent_bound);
   upper_ << cfg_.v_max, HUGE_VAL, cfg_.ds_max, Eigen::VectorXd::Constant(m, cfg_.latent_bound);
   solver_.set_bounds(lower_, upper_);
   window_.reserve(static_cast<std::size_t>(cfg_.window) + 1);
@@ -125,7 +128,7 @@ void GaitEstimator::start_from(double t_s, const Eigen::VectorXd& mean, const Ei
 }
 
 double GaitEstimator::measurement_variance(double v) const {
-  const double vv = std::max(v, cfg_.v_min);
+  const double vv = std::max(v, lower_(kIdxV));
   // eq. (30) is the model's own residual; a real sensor adds its noise on top (independent).
   return vv * vv * model_->sigma2() + cfg_.velocity_noise_std * cfg_.velocity_noise_std;
 }

@@ -51,9 +51,8 @@ struct EstimatorConfig {
 
   // Bounds (eq. 22–24, Table II).
   double latent_bound = 5.0;  ///< |x*_i| <= latent_bound
-  /// s^-1. Table II has 0.4 (strides up to 2.5 s); very slow walking has strides of 2.7-3.6 s
-  /// (../shared/data/schreiber2019 C1), so 0.25 (4 s).
-  double v_min = 0.25;
+  /// s^-1 (Table II). A model trained on slower strides lowers it (docs/method.md G12).
+  double v_min = 0.4;
   double v_max = 1.5;         ///< s^-1
   double ds_min = 0.45;       ///< lower bound on s_l - s_r
   double ds_max = 0.55;       ///< upper bound on s_l - s_r

@@ -51,7 +51,7 @@ void GaitEstimator::initialize_from_buffer() {
 
   // Grid over phase and speed (v within the training range, inside the bounds).
   const auto& st = model_->stats();
-  const double v_lo = std::clamp(0.9 / st.stride_time_max_s, cfg_.v_min, cfg_.v_max);
+  const double v_lo = std::clamp(0.9 / st.stride_time_max_s, lower_(kIdxV), cfg_.v_max);
   const double v_hi = std::clamp(1.1 / st.stride_time_min_s, v_lo, cfg_.v_max);
   const double ds0 = std::clamp(st.phase_offset_mean, cfg_.ds_min, cfg_.ds_max);
   struct Candidate {

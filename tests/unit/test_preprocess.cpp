@@ -214,7 +214,9 @@ TEST(Segmentation, CountsEveryRejectionReason) {
   ev.back().time_s = 1.5 + 0.4;
   ev.push_back({2.5, Leg::Right, GaitEvent::IC});
   SegmentationReport rep;
-  const auto strides = segment_strides(events_trial(ev), 0, StrideConfig{}, rep);
+  StrideConfig limits;
+  limits.max_stride_s = 2.5;  // the 3.0 s stride is then too long
+  const auto strides = segment_strides(events_trial(ev), 0, limits, rep);
   EXPECT_EQ(rep.candidates, 8);
   EXPECT_EQ(rep.used, 2);
   EXPECT_EQ(rep.rejected[kRejectStrideTime], 2);
@@ -262,7 +264,7 @@ TEST(Segmentation, ReportsMergeAndBadConfigThrows) {
   EXPECT_EQ(a.rejected[kRejectStrideTime], 2);
   EXPECT_EQ(a.rejected[kRejectEventOrder], 1);
   StrideConfig bad;
-  bad.min_stride_s = 3.0;
+  bad.min_stride_s = bad.max_stride_s + 0.5;
   EXPECT_THROW(segment_strides(events_trial({}), 0, bad, a), std::invalid_argument);
 }
 
