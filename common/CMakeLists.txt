@@ -7,6 +7,7 @@ add_library(gaitcast_core STATIC
   gait/gait_model.cpp
   gait/model_io.cpp
   gait/training.cpp
+  gait/adaptation.cpp
   gait/estimator_config.cpp
   gait/measurement_model.cpp
   gait/window_problem.cpp

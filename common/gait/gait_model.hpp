@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,18 @@ struct ModelHyperparameters {
   int modes = 10;     ///< m: latent dimension (Table II)
   int harmonics = 8;  ///< K: Fourier harmonics (chosen from the data by default)
   std::array<double, kModelEvents> event_weight{50.0, 50.0, 50.0};  ///< w_FF, w_HO, w_TO (Table II)
+};
+
+/// A model personalized by `gaitcast adapt` (docs/method.md G7): which model it started from.
+struct ModelAdaptation {
+  std::string base_model;         ///< path of the generic model as given
+  std::string base_model_sha256;  ///< of the generic model file
+  double prior_strides = 0.0;     ///< n0 of eq. G7
+  int strides = 0;                ///< the person's strides used (also in files[].strides)
+  bool recenter_latent = true;
+  double base_sigma2 = 0.0;
+  int base_subjects = 0, base_strides_used = 0;
+  std::string created_utc;
 };
 
 /// Where a model came from: enough to reproduce or audit it.
@@ -48,6 +61,8 @@ struct ModelProvenance {
   std::string tool_version;
   double filter_cutoff_hz = 0.0;
   int filter_order = 0;
+  /// Set only for adapted models; `files` then lists the person's trials.
+  std::optional<ModelAdaptation> adapted_from;
 };
 
 /// Statistics of the training set that bound how far the model should extrapolate.

@@ -122,6 +122,19 @@ std::string model_to_json(const GaitModel& model) {
                      {"created_utc", pv.created_utc},
                      {"tool_version", pv.tool_version},
                      {"filter", {{"cutoff_hz", pv.filter_cutoff_hz}, {"order", pv.filter_order}}}};
+  if (pv.adapted_from) {
+    // Optional (schema 1 readers ignore it): `gaitcast adapt`'s record of the generic model.
+    const ModelAdaptation& a = *pv.adapted_from;
+    j["provenance"]["adapted_from"] = {{"model", a.base_model},
+                                       {"sha256", a.base_model_sha256},
+                                       {"prior_strides", a.prior_strides},
+                                       {"strides", a.strides},
+                                       {"recenter_latent", a.recenter_latent},
+                                       {"base_sigma2", a.base_sigma2},
+                                       {"base_subjects", a.base_subjects},
+                                       {"base_strides_used", a.base_strides_used},
+                                       {"created_utc", a.created_utc}};
+  }
   return j.dump(1);
 }
 
@@ -250,6 +263,20 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
     pv.tool_version = pj.at("tool_version").get<std::string>();
     pv.filter_cutoff_hz = pj.at("filter").at("cutoff_hz").get<double>();
     pv.filter_order = count(pj.at("filter").at("order"), "/provenance/filter/order");
+    if (pj.contains("adapted_from")) {
+      const json& aj = pj.at("adapted_from");
+      ModelAdaptation a;
+      a.base_model = aj.at("model").get<std::string>();
+      a.base_model_sha256 = aj.at("sha256").get<std::string>();
+      a.prior_strides = r.number(aj, "/provenance/adapted_from", "prior_strides");
+      a.strides = count(aj.at("strides"), "/provenance/adapted_from/strides");
+      a.recenter_latent = aj.at("recenter_latent").get<bool>();
+      a.base_sigma2 = r.number(aj, "/provenance/adapted_from", "base_sigma2");
+      a.base_subjects = count(aj.at("base_subjects"), "/provenance/adapted_from/base_subjects");
+      a.base_strides_used = count(aj.at("base_strides_used"), "/provenance/adapted_from/base_strides_used");
+      a.created_utc = aj.at("created_utc").get<std::string>();
+      pv.adapted_from = a;
+    }
   } catch (const json::exception& e) {
     r.fail("/provenance", std::string("malformed: ") + e.what());
   }

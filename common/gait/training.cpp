@@ -66,6 +66,20 @@ void validate(const TrainingConfig& cfg) {
   }
 }
 
+TrainingConfig training_config_of(const GaitModel& model) {
+  TrainingConfig cfg;
+  const ModelHyperparameters& h = model.hyperparameters();
+  cfg.points = h.points;
+  cfg.modes = h.modes;
+  cfg.harmonics = h.harmonics;
+  cfg.event_weight = h.event_weight;
+  // Older or hand-made files may lack the filter: then the defaults training uses.
+  const ModelProvenance& pv = model.provenance();
+  if (pv.filter_cutoff_hz > 0.0) cfg.filter.cutoff_hz = pv.filter_cutoff_hz;
+  if (pv.filter_order > 0) cfg.filter.order = pv.filter_order;
+  return cfg;
+}
+
 std::string TrainingReport::summary() const {
   std::ostringstream o;
   o << "trials " << trials << ", subjects " << subjects << ", strides used " << (strides_left + strides_right)

@@ -57,6 +57,10 @@ StrideMatrix build_stride_matrix(const Dataset& data, const TrainingConfig& cfg,
 GaitModel train_model(const Dataset& data, const TrainingConfig& cfg, TrainingReport* report = nullptr,
                       const ProgressFn& progress = {});
 
+/// The stride-vector settings a model was trained with (d, event weights, filter from its
+/// provenance; default segmentation), so new strides are built exactly like its training set.
+TrainingConfig training_config_of(const GaitModel& model);
+
 /// Checks a config, naming the first bad field; throws std::invalid_argument.
 void validate(const TrainingConfig& cfg);
 

@@ -3,6 +3,7 @@ add_executable(gaitcast
   cmd_synth.cpp
   cmd_train.cpp
   cmd_model_info.cpp
+  cmd_adapt.cpp
   cmd_validate.cpp
 )
 target_link_libraries(gaitcast PRIVATE gaitcast_core gaitcast_validation CLI11::CLI11)

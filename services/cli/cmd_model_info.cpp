@@ -38,6 +38,13 @@ nlohmann::json info_json(const GaitModel& m, const std::string& path) {
                      {"solver", pv.solver},
                      {"created_utc", pv.created_utc},
                      {"tool_version", pv.tool_version}};
+  if (pv.adapted_from) {
+    const ModelAdaptation& a = *pv.adapted_from;
+    j["provenance"]["adapted_from"] = {{"model", a.base_model},          {"sha256", a.base_model_sha256},
+                                       {"prior_strides", a.prior_strides}, {"strides", a.strides},
+                                       {"recenter_latent", a.recenter_latent}, {"base_sigma2", a.base_sigma2},
+                                       {"base_subjects", a.base_subjects}, {"base_strides_used", a.base_strides_used}};
+  }
   return j;
 }
 }  // namespace
@@ -78,6 +85,14 @@ Command add_model_info(CLI::App& app) {
                 pv.solver.c_str(), pv.created_utc.c_str(), pv.tool_version.c_str());
     for (const auto& [reason, n] : pv.strides_rejected) std::printf("    strides rejected %d: %s\n", n, reason.c_str());
     std::printf("    %zu files hashed (sha256); %zu files rejected\n", pv.files.size(), pv.files_rejected.size());
+    if (pv.adapted_from) {
+      const ModelAdaptation& a = *pv.adapted_from;
+      std::printf("  adapted (docs/method.md G7) from %s (sha256 %s; %d subjects, %d strides, sigma2 %.4g)\n",
+                  a.base_model.c_str(), a.base_model_sha256.c_str(), a.base_subjects, a.base_strides_used,
+                  a.base_sigma2);
+      std::printf("    with %d strides of this person, prior strength n0 = %g strides%s\n", a.strides,
+                  a.prior_strides, a.recenter_latent ? ", latent mean re-centred" : "");
+    }
     return 0;
   };
 }

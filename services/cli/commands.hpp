@@ -11,6 +11,7 @@ using Command = std::function<int()>;
 Command add_synth(CLI::App& app);
 Command add_train(CLI::App& app);
 Command add_model_info(CLI::App& app);
+Command add_adapt(CLI::App& app);  // offline personalization (cmd_adapt.cpp)
 #ifdef GAITCAST_WITH_DDS
 Command add_query(CLI::App& app);  // DDS client of the prediction service
 Command add_record(CLI::App& app);  // joint_state -> training trials (cmd_record.cpp)

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   reg(gaitcast::cli::add_synth);
   reg(gaitcast::cli::add_train);
   reg(gaitcast::cli::add_model_info);
+  reg(gaitcast::cli::add_adapt);
 #ifdef GAITCAST_WITH_DDS
   reg(gaitcast::cli::add_query);
   reg(gaitcast::cli::add_record);
