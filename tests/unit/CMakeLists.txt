@@ -25,3 +25,7 @@ gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.
 # Inputs found by the fuzzers (tests/fuzz/regressions), with their expected outcome.
 gaitcast_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp)
 gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)
+# Offline personalization (gaitcast adapt, docs/method.md G7/G8), scored with the validation library;
+# the record-format test writes its folder with gaitcast record's DDS-free session code.
+gaitcast_add_test(test_adaptation SOURCES test_adaptation.cpp LIBS gaitcast_validation)
+gaitcast_add_test(test_adaptation_record SOURCES test_adaptation_record.cpp LIBS gaitcast_record)

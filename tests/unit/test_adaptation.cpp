@@ -1,0 +1,171 @@
+// Offline personalization (docs/method.md G7, G8): a synthetic subject whose gait lies outside
+// the synthetic population the generic model was trained on is adapted from ~15 strides of the
+// start of a walk; on a LATER walk of that subject (never seen by adapt) the adapted model must
+// predict TO/HO and the joint angles better than the generic one. Needs no ../shared.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "adaptation_fixtures.hpp"
+#include "gait/model_io.hpp"
+#include "validation/validation.hpp"
+
+namespace gaitcast {
+namespace {
+
+using namespace adaptation_test;
+using validation::ModelRun;
+using validation::Signal;
+
+double median_abs_event_error_ms(const ModelRun& run, GaitEvent ev) {
+  std::vector<double> e = run.main.event_errors_ms(static_cast<int>(EventRule::Grace), ev);
+  for (double& x : e) x = std::abs(x);
+  if (e.empty()) return std::nan("");
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+/// RMS over joints of the angle prediction error (% of range) at 50 % of the stride ahead.
+double angle_rms_pct(const ModelRun& run) {
+  double sum = 0.0;
+  for (Joint j : kAllJoints) {
+    const auto& m = run.main.trajectory.at(j, Signal::Angle, 1);
+    sum += m.mean() * m.mean() + m.std() * m.std();
+  }
+  return std::sqrt(sum / kJointsPerLeg);
+}
+
+ModelRun score(const Dataset& data, const GaitModel& model) {
+  validation::ValidationConfig cfg;
+  cfg.jobs = 2;
+  return validation::run_fixed_model(data, std::make_shared<const GaitModel>(model), cfg).latent;
+}
+
+TEST(Adaptation, UnusualSubjectIsPredictedBetterOnLaterWalking) {
+  const GaitModel& generic = generic_model();
+  const SynthTrial calib = synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib"));
+  Dataset person;
+  person.trials.push_back(calib.trial);
+  AdaptationReport rep;
+  const GaitModel adapted = adapt_model(generic, {}, person, AdaptationConfig{}, &rep);
+  ASSERT_GE(rep.strides(), 12) << rep.summary();
+  ASSERT_LE(rep.strides(), 20) << rep.summary();
+
+  Dataset later;  // another walk of the same subject, after the calibration one
+  later.trials.push_back(synthesize_walk(unusual_subject(), walk_config(40.0, 22, "later")).trial);
+  const ModelRun g = score(later, generic), a = score(later, adapted);
+  const double g_to = median_abs_event_error_ms(g, GaitEvent::TO), a_to = median_abs_event_error_ms(a, GaitEvent::TO);
+  const double g_ho = median_abs_event_error_ms(g, GaitEvent::HO), a_ho = median_abs_event_error_ms(a, GaitEvent::HO);
+  const double g_ang = angle_rms_pct(g), a_ang = angle_rms_pct(a);
+  std::printf("generic: TO %.1f ms, HO %.1f ms, angle %.2f %%, phase %.2f %%\n", g_to, g_ho, g_ang,
+              g.main.phase_rmse_pct());
+  std::printf("adapted: TO %.1f ms, HO %.1f ms, angle %.2f %%, phase %.2f %%\n%s\n", a_to, a_ho, a_ang,
+              a.main.phase_rmse_pct(), rep.summary().c_str());
+  EXPECT_LT(a_to, 0.7 * g_to);
+  EXPECT_LT(a_ho, 0.7 * g_ho);
+  EXPECT_LT(a_ang, 0.9 * g_ang);
+  EXPECT_LE(a.main.phase_rmse_pct(), g.main.phase_rmse_pct() * 1.05);
+  EXPECT_GE(adapted.sigma2(), generic.sigma2());  // G7c: never more certain than the prior
+}
+
+TEST(Adaptation, MeanMovesToThePersonByThePriorWeight) {
+  const GaitModel& generic = generic_model();
+  const SynthTrial calib = synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib"));
+  Dataset person;
+  person.trials.push_back(calib.trial);
+  // The person's observed TO fraction: the mean over the strides adapt uses.
+  TrainingReport tr;
+  const StrideMatrix sm = build_stride_matrix(person, training_config_of(generic), tr);
+  double to_sum = 0.0;
+  for (const Stride& s : sm.strides) to_sum += *s.s_to;
+  const double n = static_cast<double>(sm.strides.size()), to_person = to_sum / n;
+  const double to_generic = generic.mean_event_phase(GaitEvent::TO);
+  ASSERT_GT(std::abs(to_person - to_generic), 0.02) << "the test subject must differ from the population";
+
+  AdaptationConfig only_data;
+  only_data.prior_strides = 0.0;
+  const GaitModel a0 = adapt_model(generic, {}, person, only_data);
+  EXPECT_NEAR(a0.mean_event_phase(GaitEvent::TO), to_person, 1e-9);  // eq. G7b with n0 = 0
+
+  AdaptationConfig cfg;
+  cfg.prior_strides = 10.0;
+  const GaitModel a10 = adapt_model(generic, {}, person, cfg);
+  EXPECT_NEAR(a10.mean_event_phase(GaitEvent::TO), (10.0 * to_generic + n * to_person) / (10.0 + n), 1e-9);
+
+  cfg.prior_strides = 1e6;  // all prior: the generic mean, H and sigma^2 unchanged
+  const GaitModel big = adapt_model(generic, {}, person, cfg);
+  EXPECT_NEAR(big.mean_event_phase(GaitEvent::TO), to_generic, 1e-4);
+  EXPECT_LT((big.joint_coefficients() - generic.joint_coefficients()).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_NEAR(big.sigma2(), generic.sigma2(), 1e-3 * generic.sigma2());
+  EXPECT_EQ(big.event_modes(), generic.event_modes());
+}
+
+TEST(Adaptation, WithoutRecenteringOnlyTheOutOfSpanPartMoves) {
+  // eq. G7a alone: sum(y_i - H E[x*_i]) leaves the person's latent offset in x*, so TO moves
+  // less than with G7b (recentred), which takes the whole mean.
+  const GaitModel& generic = generic_model();
+  Dataset person;
+  person.trials.push_back(synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib")).trial);
+  AdaptationConfig a, b;
+  a.recenter_latent = false;
+  const double to0 = generic.mean_event_phase(GaitEvent::TO);
+  const double moved_a = std::abs(adapt_model(generic, {}, person, a).mean_event_phase(GaitEvent::TO) - to0);
+  const double moved_b = std::abs(adapt_model(generic, {}, person, b).mean_event_phase(GaitEvent::TO) - to0);
+  EXPECT_LT(moved_a, 0.5 * moved_b);
+}
+
+TEST(Adaptation, ProvenanceRoundTripsThroughTheModelFile) {
+  const GaitModel& generic = generic_model();
+  Dataset person;
+  person.trials.push_back(synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib")).trial);
+  const GaitModel adapted = adapt_model(generic, {"generic.json", "abc123"}, person, AdaptationConfig{});
+  const GaitModel back = model_from_json(model_to_json(adapted));
+  ASSERT_TRUE(back.provenance().adapted_from.has_value());
+  const ModelAdaptation& ad = *back.provenance().adapted_from;
+  EXPECT_EQ(ad.base_model, "generic.json");
+  EXPECT_EQ(ad.base_model_sha256, "abc123");
+  EXPECT_EQ(ad.strides, back.provenance().strides_used);
+  EXPECT_DOUBLE_EQ(ad.prior_strides, 10.0);
+  EXPECT_DOUBLE_EQ(ad.base_sigma2, generic.sigma2());
+  EXPECT_EQ(back.provenance().solver, "map-adapted");
+  EXPECT_FALSE(model_from_json(model_to_json(generic)).provenance().adapted_from.has_value());
+}
+
+TEST(Adaptation, BadInputIsRejectedWithAReason) {
+  const GaitModel& generic = generic_model();
+  const SynthTrial calib = synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib"));
+  auto message = [&](const Dataset& d, const AdaptationConfig& cfg = {}) -> std::string {
+    try {
+      adapt_model(generic, {}, d, cfg);
+    } catch (const AdaptationError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  Dataset none;
+  none.trials.push_back(calib.trial);
+  AdaptationConfig impossible;
+  impossible.strides.min_stride_s = 2.4;  // every stride out of range
+  EXPECT_NE(message(none, impossible).find("no usable stride"), std::string::npos);
+
+  Dataset flipped = none;  // knee extension positive (OpenSim gait2354 convention)
+  for (int leg = 0; leg < kLegs; ++leg) flipped.trials[0].angles_rad.col(channel(Leg(leg), Joint::Knee)) *= -1.0;
+  EXPECT_NE(message(flipped).find("sign convention"), std::string::npos) << message(flipped);
+
+  Dataset swapped = none;  // hip and knee columns exchanged
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const int h = channel(Leg(leg), Joint::Hip), k = channel(Leg(leg), Joint::Knee);
+    swapped.trials[0].angles_rad.col(h).swap(swapped.trials[0].angles_rad.col(k));
+  }
+  EXPECT_FALSE(message(swapped).empty());
+
+  AdaptationConfig negative;
+  negative.prior_strides = -1.0;
+  EXPECT_THROW(adapt_model(generic, {}, none, negative), std::invalid_argument);
+  EXPECT_THROW(trial_head(calib.trial, 0.0), AdaptationError);
+}
+
+}  // namespace
+}  // namespace gaitcast
