@@ -55,7 +55,15 @@ TEST(Adaptation, UnusualSubjectIsPredictedBetterOnLaterWalking) {
 
   Dataset later;  // another walk of the same subject, after the calibration one
   later.trials.push_back(synthesize_walk(unusual_subject(), walk_config(40.0, 22, "later")).trial);
-  const ModelRun g = score(later, generic), a = score(later, adapted);
+  // The control isolates the mean update: the generic model with the adapted (larger) sigma^2,
+  // which alone already helps an estimator whose model is overconfident for this subject.
+  const GaitModel control(generic.hyperparameters(), generic.joint_coefficients(), generic.event_modes(),
+                          generic.event_mean(), generic.event_available(), adapted.sigma2(), generic.stats(),
+                          generic.provenance());
+  const ModelRun g = score(later, generic), a = score(later, adapted), c = score(later, control);
+  const double c_to = median_abs_event_error_ms(c, GaitEvent::TO), c_ho = median_abs_event_error_ms(c, GaitEvent::HO);
+  std::printf("generic with the adapted sigma2: TO %.1f ms, HO %.1f ms, angle %.2f %%, phase %.2f %%\n", c_to, c_ho,
+              angle_rms_pct(c), c.main.phase_rmse_pct());
   const double g_to = median_abs_event_error_ms(g, GaitEvent::TO), a_to = median_abs_event_error_ms(a, GaitEvent::TO);
   const double g_ho = median_abs_event_error_ms(g, GaitEvent::HO), a_ho = median_abs_event_error_ms(a, GaitEvent::HO);
   const double g_ang = angle_rms_pct(g), a_ang = angle_rms_pct(a);
@@ -67,6 +75,9 @@ TEST(Adaptation, UnusualSubjectIsPredictedBetterOnLaterWalking) {
   EXPECT_LT(a_ho, 0.7 * g_ho);
   EXPECT_LT(a_ang, 0.9 * g_ang);
   EXPECT_LE(a.main.phase_rmse_pct(), g.main.phase_rmse_pct() * 1.05);
+  EXPECT_LT(a_to, 0.8 * c_to);
+  EXPECT_LT(a_ho, 0.8 * c_ho);
+  EXPECT_LT(a_ang, 0.9 * angle_rms_pct(c));
   EXPECT_GE(adapted.sigma2(), generic.sigma2());  // G7c: never more certain than the prior
 }
 
@@ -100,6 +111,22 @@ TEST(Adaptation, MeanMovesToThePersonByThePriorWeight) {
   EXPECT_LT((big.joint_coefficients() - generic.joint_coefficients()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_NEAR(big.sigma2(), generic.sigma2(), 1e-3 * generic.sigma2());
   EXPECT_EQ(big.event_modes(), generic.event_modes());
+}
+
+TEST(Adaptation, SigmaNeverDropsBelowTheGenericOne) {
+  // A population member fits the generic modes as well as the training set did: its own
+  // residual variance is at or below sigma^2, and G7c keeps the generic value.
+  const GaitModel& generic = generic_model();
+  Dataset person;
+  SynthConfig quiet = walk_config(kCalibrationS, 21, "calib");
+  quiet.noise_deg = 0.0;
+  person.trials.push_back(synthesize_walk(population_subject(3), quiet).trial);
+  AdaptationConfig cfg;
+  cfg.prior_strides = 0.0;  // the person's strides alone would give sigma2_data
+  AdaptationReport rep;
+  const GaitModel a = adapt_model(generic, {}, person, cfg, &rep);
+  ASSERT_LT(rep.sigma2_data, generic.sigma2()) << rep.summary();
+  EXPECT_DOUBLE_EQ(a.sigma2(), generic.sigma2());
 }
 
 TEST(Adaptation, WithoutRecenteringOnlyTheOutOfSpanPartMoves) {
