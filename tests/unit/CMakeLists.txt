@@ -29,3 +29,5 @@ gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)
 # the record-format test writes its folder with gaitcast record's DDS-free session code.
 gaitcast_add_test(test_adaptation SOURCES test_adaptation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_adaptation_record SOURCES test_adaptation_record.cpp LIBS gaitcast_record)
+add_test(NAME cli_adapt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adapt.sh $<TARGET_FILE:gaitcast>)
+set_tests_properties(cli_adapt PROPERTIES TIMEOUT 120)
