@@ -53,7 +53,8 @@ int run_adapt(AdaptOptions o) {
   try {
     data = load_dataset(o.data);
   } catch (const std::exception& e) {
-    return fail(e.what());
+    const std::string what = e.what();
+    return fail(is_layout_error(what) ? "the data is not in the trial format (" + what + ")" : what);
   }
   std::fprintf(stderr, "[adapt] %s\n", data.report.summary().c_str());
   for (const auto& e : data.report.entries) {
