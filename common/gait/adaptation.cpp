@@ -191,6 +191,7 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
     const int ji = static_cast<int>(j);
     const double r = correlation(ybar.segment(ji * d, d), sp.b.segment(ji * d, d));
     rep.joint_correlation[static_cast<std::size_t>(ji)] = r;
+    if (cfg.min_joint_correlation <= -1.0) continue;  // the check is off
     if (!(r >= cfg.min_joint_correlation)) {
       throw AdaptationError(std::string("the data's mean ") + to_string(j) + " velocity over the stride correlates " +
                             std::to_string(r) + " with the model's (need >= " +

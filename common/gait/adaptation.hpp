@@ -34,6 +34,7 @@ struct AdaptationConfig {
   /// least this much; below it the data is taken for another sign convention or joint layout.
   /// 0: a flipped sign gives about -0.9, while a real but unusual gait stays positive (very
   /// slow treadmill walking against a cmu-walk model: ankle 0.06, hip 0.80, knee 0.72).
+  /// -1 turns G8 off (both its tests).
   double min_joint_correlation = 0.0;
   StrideConfig strides;  ///< segmentation, as in training
 };

@@ -186,7 +186,11 @@ TEST(Adaptation, BadInputIsRejectedWithAReason) {
     const int h = channel(Leg(leg), Joint::Hip), k = channel(Leg(leg), Joint::Knee);
     swapped.trials[0].angles_rad.col(h).swap(swapped.trials[0].angles_rad.col(k));
   }
-  EXPECT_FALSE(message(swapped).empty());
+  EXPECT_NE(message(swapped).find("another order"), std::string::npos) << message(swapped);
+  AdaptationConfig unchecked;
+  unchecked.min_joint_correlation = -1.0;  // G8 off: the caller takes responsibility
+  EXPECT_EQ(message(flipped, unchecked), "");
+  EXPECT_EQ(message(swapped, unchecked), "");
 
   AdaptationConfig negative;
   negative.prior_strides = -1.0;
