@@ -93,7 +93,10 @@ json config_json(const ValidationConfig& c) {
           {"measured_filter", {{"cutoff_hz", c.run.filter.cutoff_hz}, {"order", c.run.filter.order}}},
           {"training", {{"modes", c.training.modes}, {"points", c.training.points}, {"harmonics", c.training.harmonics}}},
           {"baseline_q_factor", c.baseline_q_factor},
-          {"jobs", c.jobs}};
+          {"jobs", c.jobs},
+          // Scored only after the trial's first calibration_s (personalize adapts from them).
+          {"calibration_s", c.calibration_s},
+          {"adaptation", {{"prior_strides", c.adaptation.prior_strides}, {"recenter_latent", c.adaptation.recenter_latent}}}};
 }
 
 }  // namespace

@@ -133,6 +133,14 @@ std::string report_markdown(const ValidationResult& res, const json& m) {
        "complete IC→IC stride (the stride of either leg that starts first) — is reported separately (see *Warm-up "
        "stride* below) and left out of the main tables and figures. Instants where the estimator is not locked, and "
        "predictions whose horizon passes the trial end, are excluded and counted (see *Excluded*).\n\n";
+  if (res.config.calibration_s > 0.0) {
+    o << "**Calibration.** The first " << num(cfg["calibration_s"]) << " s of each trial are not scored"
+      << (res.protocol == Protocol::Personalize
+              ? ": they adapted the model to the trial's subject (docs/method.md G7, prior " +
+                    num(cfg["adaptation"]["prior_strides"]) + " strides); the baseline is the adapted mean"
+              : "")
+      << ". Events count only when their query, 0.2 s before, lies after it.\n\n";
+  }
 
   o << "## Trajectory prediction (Table III)\n\n";
   table3(o, m["trajectory"], true);

@@ -54,6 +54,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
   TrialRun out;
   ModelRun& run = out.run;
   out.warmup_end_s = truth.warmup_end_s(model->stats().stride_time_mean_s);
+  const double calibration_end_s = cfg.calibration_s > 0.0 ? trial.time_s(0) + cfg.calibration_s : -HUGE_VAL;
 
   std::optional<CausalDifferentiator6> diff;
   if (cfg.input == InputMode::Causal) diff.emplace(trial.rate_hz, cfg.diff_cutoff_hz);
@@ -96,6 +97,10 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
     }
 
     const GaitEstimate& e = est.estimate();
+    if (e.t_s < calibration_end_s) {  // personalize: these samples adapted the model
+      ++run.excluded["instants_before_calibration_end"];
+      continue;
+    }
     const bool warm = e.t_s < out.warmup_end_s;
     const std::string prefix = warm ? "warmup_" : "";
     EventSnapshot snap;
@@ -158,7 +163,15 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
 
   std::array<bool, kEvents> has{};
   for (GaitEvent ev : kAllEvents) has[static_cast<std::size_t>(ev)] = model->has_event(ev);
-  score_events(trial.events, trial_index, has, snaps, out.warmup_end_s, run);
+  std::vector<EventMark> scored;
+  for (const EventMark& ev : trial.events) {
+    if (ev.time_s - kEventLeadS >= calibration_end_s) {
+      scored.push_back(ev);
+    } else {
+      ++run.excluded["events_before_calibration_end"];
+    }
+  }
+  score_events(scored, trial_index, has, snaps, out.warmup_end_s, run);
   run.reinitializations = static_cast<std::int64_t>(est.estimate().reinitializations);
   run.trials_never_locked = ever_locked ? 0 : 1;
   return out;

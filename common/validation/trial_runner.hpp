@@ -43,6 +43,9 @@ struct TrialRunConfig {
   bool record_snapshots = false; ///< keep Fig. 4 snapshots (whole next stride of knee_l velocity)
   double snapshot_every_s = 0.75;///< time between snapshots, s
   int snapshot_points = 41;      ///< points per snapshot over one estimated stride
+  /// > 0: instants before the trial's start + calibration_s, and events whose 0.2 s query lies
+  /// before it, are not scored (counted in `excluded`); the estimator still runs from the start.
+  double calibration_s = 0.0;
 };
 
 /// One estimator output, for instants.csv (Fig. 4 tracks, Fig. 5). NaN where undefined.

@@ -36,6 +36,9 @@ void check(const ValidationConfig& cfg) {
     throw std::invalid_argument("validate: snapshot_every_s must be > 0 and snapshot_points >= 2");
   validate(cfg.run.estimator);
   validate(cfg.training);
+  if (!(cfg.calibration_s >= 0.0))
+    throw std::invalid_argument("validate: calibration_s = " + std::to_string(cfg.calibration_s) + " is invalid (allowed: >= 0)");
+  validate(cfg.adaptation);
 }
 
 /// The paper's mean-only comparison (Fig. 7): process noise lowered 10x "to improve robustness".
@@ -151,12 +154,16 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
-const char* to_string(Protocol p) { return p == Protocol::Loso ? "loso" : "fixed-model"; }
+const char* to_string(Protocol p) {
+  if (p == Protocol::Personalize) return "personalize";
+  return p == Protocol::Loso ? "loso" : "fixed-model";
+}
 
 Protocol parse_protocol(const std::string& text) {
   if (text == "loso") return Protocol::Loso;
   if (text == "fixed-model") return Protocol::FixedModel;
-  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model)");
+  if (text == "personalize") return Protocol::Personalize;
+  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, personalize)");
 }
 
 std::vector<Fold> make_loso_folds(const Dataset& data) {
@@ -217,13 +224,42 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   if (!model) throw std::invalid_argument("validate: null model");
   ValidationResult res = start_result(data, cfg, Protocol::FixedModel);
   res.latent_modes = model->modes();
+  ValidationConfig run_cfg = cfg;  // scored after calibration_s too: like-for-like with personalize
+  run_cfg.run.calibration_s = cfg.calibration_s;
+  res.config.run.calibration_s = cfg.calibration_s;
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
   std::vector<Job> jobs;
   for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline});
   const auto t0 = std::chrono::steady_clock::now();
-  run_jobs(data, jobs, cfg, res);
+  run_jobs(data, jobs, run_cfg, res);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
+                                  const ValidationConfig& cfg) {
+  if (!(cfg.calibration_s > 0.0)) throw std::invalid_argument("validate: personalize needs calibration_s > 0");
+  ValidationResult res = start_result(data, cfg, Protocol::Personalize);
+  res.latent_modes = generic.modes();
+  ValidationConfig run_cfg = cfg;
+  run_cfg.run.calibration_s = cfg.calibration_s;
+  res.config.run.calibration_s = cfg.calibration_s;
+  std::vector<Job> jobs;
+  for (std::size_t t = 0; t < data.trials.size(); ++t) {
+    Dataset calibration;
+    try {
+      calibration.trials.push_back(trial_head(data.trials[t], cfg.calibration_s));
+      auto adapted = std::make_shared<const GaitModel>(adapt_model(generic, base, calibration, cfg.adaptation));
+      jobs.push_back({t, -1, adapted, std::make_shared<const GaitModel>(adapted->mean_only())});
+    } catch (const AdaptationError& e) {
+      res.trials[t].failure = std::string("adaptation: ") + e.what();
+      ++res.data_excluded["trials_adaptation_failed"];
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!jobs.empty()) run_jobs(data, jobs, run_cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -15,13 +15,16 @@
 #include <vector>
 
 #include "data/trial_io.hpp"
+#include "gait/adaptation.hpp"
 #include "gait/training.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
 
-enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1 };
-const char* to_string(Protocol p);                 ///< "loso", "fixed-model"
+/// Personalize: per trial, the generic model adapted (docs/method.md G7) from the trial's first
+/// calibration_s, scored on the rest only.
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Personalize = 2 };
+const char* to_string(Protocol p);                 ///< "loso", "fixed-model", "personalize"
 Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
 
 struct ValidationConfig {
@@ -31,6 +34,10 @@ struct ValidationConfig {
   int jobs = 1;                     ///< worker threads; 1..64
   std::string figure_trial;         ///< trial name for Figs. 4-5; empty = the longest trial
   ProgressFn progress;              ///< called from any thread (serialized); may be empty
+  /// Personalize: seconds at the start of each trial that adapt the model (and are not scored;
+  /// run.calibration_s). Fixed model: > 0 scores the same part only, for a like-for-like generic run.
+  double calibration_s = 0.0;
+  AdaptationConfig adaptation;      ///< personalize: the G7 update
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -79,5 +86,10 @@ Dataset subset(const Dataset& data, const std::vector<std::size_t>& indices);
 ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg);
 ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const GaitModel> model,
                                  const ValidationConfig& cfg);
+/// Per trial: `generic` adapted from its first cfg.calibration_s (angles and events), run over
+/// the whole trial, scored after calibration; the baseline is the adapted model's mean. A trial
+/// whose calibration part cannot adapt the model is counted as failed with the reason.
+ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
+                                  const ValidationConfig& cfg);
 
 }  // namespace gaitcast::validation

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data/sha256.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
 #include "validation/report.hpp"
@@ -32,6 +33,7 @@ struct ValidateOpts {
   double q_scale = 1.0, baseline_q_factor = 0.1, diff_cutoff_hz = 15.0;
   double adapt_q_factor = EstimatorConfig{}.adapt_q_factor;
   bool no_plots = false;
+  double calibration_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
 };
 
 /// Runs the figure script that CMake copies next to this binary; never fails the command.
@@ -88,13 +90,14 @@ void print_summary(const nlohmann::json& m) {
 }  // namespace
 
 Command add_validate(CLI::App& app) {
-  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO or fixed model) on recorded trials");
+  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO, fixed model, or personalized) on recorded trials");
   auto o = std::make_shared<ValidateOpts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
   sub->add_option("--out", o->out, "Output folder (metrics.json, report.md, CSVs, PNGs)")->required();
-  sub->add_option("--protocol", o->protocol, "loso or fixed-model (default: fixed-model with --model, else loso)")
-      ->check(CLI::IsMember({"loso", "fixed-model"}));
-  sub->add_option("--model", o->model, "Model file for the fixed-model protocol");
+  sub->add_option("--protocol", o->protocol,
+                  "loso, fixed-model or personalize (default: fixed-model with --model, else loso)")
+      ->check(CLI::IsMember({"loso", "fixed-model", "personalize"}));
+  sub->add_option("--model", o->model, "Model file for the fixed-model and personalize protocols (the generic one)");
   sub->add_option("--jobs", o->jobs, "Worker threads (trials run in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--input", o->input, "Estimator input: causal (online differentiator) or zero-lag (filtfilt)")
       ->check(CLI::IsMember({"causal", "zero-lag"}))->capture_default_str();
@@ -112,12 +115,21 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_option("--calibration-s", o->calibration_s,
+                  "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G7")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
                                                   : parse_protocol(o->protocol);
-    if (protocol == Protocol::FixedModel && o->model.empty())
-      throw std::invalid_argument("validate: --protocol fixed-model needs --model MODEL.json");
+    if ((protocol == Protocol::FixedModel || protocol == Protocol::Personalize) && o->model.empty())
+      throw std::invalid_argument(std::string("validate: --protocol ") + to_string(protocol) + " needs --model MODEL.json");
+    if (protocol == Protocol::Personalize && !(o->calibration_s > 0.0))
+      throw std::invalid_argument("validate: --protocol personalize needs --calibration-s SECONDS > 0");
+    if (protocol == Protocol::Loso && o->calibration_s > 0.0)
+      throw std::invalid_argument("validate: --calibration-s is for the fixed-model and personalize protocols");
     if (protocol == Protocol::Loso && !o->model.empty())
       throw std::invalid_argument("validate: --model is only for --protocol fixed-model (LOSO trains its own)");
 
@@ -137,6 +149,8 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
+    cfg.calibration_s = o->calibration_s;
+    cfg.adaptation.prior_strides = o->prior_strides;
     const EstimatorConfig& e = cfg.run.estimator;
     std::fprintf(stderr,
                  "[validate] protocol %s, input %s (diff cutoff %.1f Hz), MHE %s N=%d, q_v %.3g q_s %.3g q_x %.3g, "
@@ -152,7 +166,8 @@ Command add_validate(CLI::App& app) {
     } else {
       auto model = std::make_shared<const GaitModel>(load_model(o->model));
       std::fprintf(stderr, "[validate] model %s: m = %d, K = %d\n", o->model.c_str(), model->modes(), model->harmonics());
-      res = run_fixed_model(data, model, cfg);
+      res = protocol == Protocol::Personalize ? run_personalized(data, *model, {o->model, sha256_file(o->model)}, cfg)
+                                              : run_fixed_model(data, model, cfg);
       res.model_path = o->model;
     }
     write_outputs(res, o->out);
