@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
 
 #include "adaptation_fixtures.hpp"
 #include "gait/model_io.hpp"
@@ -158,6 +161,17 @@ TEST(Adaptation, ProvenanceRoundTripsThroughTheModelFile) {
   EXPECT_DOUBLE_EQ(ad.base_sigma2, generic.sigma2());
   EXPECT_EQ(back.provenance().solver, "map-adapted");
   EXPECT_FALSE(model_from_json(model_to_json(generic)).provenance().adapted_from.has_value());
+
+  // A damaged record is a format error naming the field, never a half-read model.
+  for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"strides", "many"}, {"prior_strides", nullptr}, {"sha256", 7}}) {
+    nlohmann::json j = nlohmann::json::parse(model_to_json(adapted));
+    j["provenance"]["adapted_from"][key] = value;
+    EXPECT_THROW(model_from_json(j.dump()), ModelFormatError) << key;
+  }
+  nlohmann::json j = nlohmann::json::parse(model_to_json(adapted));
+  j["provenance"]["adapted_from"] = 3;
+  EXPECT_THROW(model_from_json(j.dump()), ModelFormatError);
 }
 
 TEST(Adaptation, BadInputIsRejectedWithAReason) {
