@@ -78,6 +78,15 @@ TEST(Adaptation, UnusualSubjectIsPredictedBetterOnLaterWalking) {
   EXPECT_LT(a_ho, 0.7 * g_ho);
   EXPECT_LT(a_ang, 0.9 * g_ang);
   EXPECT_LE(a.main.phase_rmse_pct(), g.main.phase_rmse_pct() * 1.05);
+  // G7a alone (the latent offset left in x*) is barely better than the control here: the
+  // subject differs mostly along the population's modes, which only G7b moves into b.
+  AdaptationConfig g7a_only;
+  g7a_only.recenter_latent = false;
+  const ModelRun r = score(later, adapt_model(generic, {}, person, g7a_only));
+  const double r_to = median_abs_event_error_ms(r, GaitEvent::TO), r_ho = median_abs_event_error_ms(r, GaitEvent::HO);
+  std::printf("G7a only: TO %.1f ms, HO %.1f ms, angle %.2f %%\n", r_to, r_ho, angle_rms_pct(r));
+  EXPECT_LT(a_to, 0.7 * r_to);
+  EXPECT_LT(a_ho, 0.7 * r_ho);
   EXPECT_LT(a_to, 0.8 * c_to);
   EXPECT_LT(a_ho, 0.8 * c_ho);
   EXPECT_LT(a_ang, 0.9 * angle_rms_pct(c));
