@@ -1,6 +1,6 @@
 #pragma once
 /// @file adaptation.hpp
-/// @brief Offline personalization (docs/method.md G7): a generic gait model adapted to one
+/// @brief Offline personalization (docs/method.md G10): a generic gait model adapted to one
 /// person from a few of their strides, by a MAP update of the model mean with the generic model
 /// as the prior. The strides are built exactly as training builds them (build_stride_matrix
 /// with the model's own d, event weights and filter), H is kept, sigma^2 never decreases.
@@ -25,16 +25,16 @@ class AdaptationError : public std::runtime_error {
 };
 
 struct AdaptationConfig {
-  /// n0: prior strength of the generic model, in strides (G7). 0 = the person's strides alone.
+  /// n0: prior strength of the generic model, in strides (G10). 0 = the person's strides alone.
   double prior_strides = 10.0;
-  /// G7: also move the latent mean (sum of E[x*_i]) into b, so the estimator's x* ~ N(0, I)
-  /// prior is centred on the person. false = eq. G7a only (b moves outside span(H)).
+  /// G10: also move the latent mean (sum of E[x*_i]) into b, so the estimator's x* ~ N(0, I)
+  /// prior is centred on the person. false = eq. G10a only (b moves outside span(H)).
   bool recenter_latent = true;
-  /// G8: per joint, the person's mean stride velocity must correlate with the model mean at
+  /// G11: per joint, the person's mean stride velocity must correlate with the model mean at
   /// least this much; below it the data is taken for another sign convention or joint layout.
   /// 0: a flipped sign gives about -0.9, while a real but unusual gait stays positive (very
   /// slow treadmill walking against a cmu-walk model: ankle 0.06, hip 0.80, knee 0.72).
-  /// -1 turns G8 off (both its tests).
+  /// -1 turns G11 off (both its tests).
   double min_joint_correlation = 0.0;
   StrideConfig strides;  ///< segmentation, as in training
 };
@@ -45,7 +45,7 @@ struct AdaptationReport {
   SegmentationReport segmentation;
   std::map<std::string, std::string> trials_rejected;  ///< trial name -> why
   int missing_ff = 0, missing_ho = 0, missing_to = 0;
-  std::array<double, kJointsPerLeg> joint_correlation{};     ///< G8 check values
+  std::array<double, kJointsPerLeg> joint_correlation{};     ///< G11 check values
   std::array<double, kJointsPerLeg> mean_shift_rms{};        ///< RMS change of b_j(s), rad/stride
   std::array<double, kModelEvents> event_mean_before{}, event_mean_after{};
   double sigma2_before = 0, sigma2_data = 0, sigma2_after = 0;

@@ -29,11 +29,11 @@ struct ModelHyperparameters {
   std::array<double, kModelEvents> event_weight{50.0, 50.0, 50.0};  ///< w_FF, w_HO, w_TO (Table II)
 };
 
-/// A model personalized by `gaitcast adapt` (docs/method.md G7): which model it started from.
+/// A model personalized by `gaitcast adapt` (docs/method.md G10): which model it started from.
 struct ModelAdaptation {
   std::string base_model;         ///< path of the generic model as given
   std::string base_model_sha256;  ///< of the generic model file
-  double prior_strides = 0.0;     ///< n0 of eq. G7
+  double prior_strides = 0.0;     ///< n0 of eq. G10
   int strides = 0;                ///< the person's strides used (also in files[].strides)
   bool recenter_latent = true;
   double base_sigma2 = 0.0;

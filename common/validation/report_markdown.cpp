@@ -136,7 +136,7 @@ std::string report_markdown(const ValidationResult& res, const json& m) {
   if (res.config.calibration_s > 0.0) {
     o << "**Calibration.** The first " << num(cfg["calibration_s"]) << " s of each trial are not scored"
       << (res.protocol == Protocol::Personalize
-              ? ": they adapted the model to the trial's subject (docs/method.md G7, prior " +
+              ? ": they adapted the model to the trial's subject (docs/method.md G10, prior " +
                     num(cfg["adaptation"]["prior_strides"]) + " strides); the baseline is the adapted mean"
               : "")
       << ". Events count only when their query, 0.2 s before, lies after it.\n\n";

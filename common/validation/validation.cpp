@@ -155,15 +155,21 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 }  // namespace
 
 const char* to_string(Protocol p) {
-  if (p == Protocol::Personalize) return "personalize";
-  return p == Protocol::Loso ? "loso" : "fixed-model";
+  switch (p) {
+    case Protocol::Loso: return "loso";
+    case Protocol::FixedModel: return "fixed-model";
+    case Protocol::Lodo: return "lodo";
+    case Protocol::Personalize: return "personalize";
+  }
+  return "unknown";
 }
 
 Protocol parse_protocol(const std::string& text) {
   if (text == "loso") return Protocol::Loso;
   if (text == "fixed-model") return Protocol::FixedModel;
+  if (text == "lodo") return Protocol::Lodo;
   if (text == "personalize") return Protocol::Personalize;
-  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, personalize)");
+  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, lodo, personalize)");
 }
 
 std::vector<Fold> make_loso_folds(const Dataset& data) {

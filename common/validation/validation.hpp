@@ -21,10 +21,10 @@
 
 namespace gaitcast::validation {
 
-/// Personalize: per trial, the generic model adapted (docs/method.md G7) from the trial's first
+/// Personalize: per trial, the generic model adapted (docs/method.md G10) from the trial's first
 /// calibration_s, scored on the rest only.
-enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Personalize = 2 };
-const char* to_string(Protocol p);                 ///< "loso", "fixed-model", "personalize"
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2, Personalize = 3 };
+const char* to_string(Protocol p);  ///< "loso", "fixed-model", "lodo" (lodo.hpp), "personalize"
 Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
 
 struct ValidationConfig {
@@ -37,7 +37,7 @@ struct ValidationConfig {
   /// Personalize: seconds at the start of each trial that adapt the model (and are not scored;
   /// run.calibration_s). Fixed model: > 0 scores the same part only, for a like-for-like generic run.
   double calibration_s = 0.0;
-  AdaptationConfig adaptation;      ///< personalize: the G7 update
+  AdaptationConfig adaptation;      ///< personalize: the G10 update
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to

@@ -1,5 +1,5 @@
 // gaitcast adapt: personalizes a generic model to one person from a few strides (MAP with the
-// generic model as the prior, docs/method.md G7). Reads the training format, which is also what
+// generic model as the prior, docs/method.md G10). Reads the training format, which is also what
 // `gaitcast record` writes (with --events); needs no DDS.
 #include <cstdio>
 #include <limits>
@@ -25,7 +25,7 @@ struct AdaptOptions {
   bool no_recenter = false;
 };
 
-/// A trial file of another joint layout is an error, not a skipped file (G8): adapting on
+/// A trial file of another joint layout is an error, not a skipped file (G11): adapting on
 /// fewer trials than the user gave, silently, would be worse than stopping.
 bool is_layout_error(const std::string& reason) {
   for (const char* key : {"wrong header", "missing header", "wrong number of columns", "missing required column",
@@ -91,7 +91,7 @@ int run_adapt(AdaptOptions o) {
 }  // namespace
 
 Command add_adapt(CLI::App& app) {
-  auto* sub = app.add_subcommand("adapt", "Personalize a generic model from a few strides of one person (MAP, G7)");
+  auto* sub = app.add_subcommand("adapt", "Personalize a generic model from a few strides of one person (MAP, G10)");
   auto o = std::make_shared<AdaptOptions>();
   sub->add_option("--model", o->model, "Generic model file (JSON), the prior")->required();
   sub->add_option("--data", o->data, "Folder(s) of the person's trials (training or `gaitcast record` format)")
@@ -102,9 +102,9 @@ Command add_adapt(CLI::App& app) {
   sub->add_option("--first-s", o->first_s, "Use only the first this many seconds of each trial (0 = all)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   sub->add_option("--min-correlation", o->cfg.min_joint_correlation,
-                  "G8: least correlation of each joint's mean velocity with the model's (-1 = no check)")
+                  "G11: least correlation of each joint's mean velocity with the model's (-1 = no check)")
       ->check(CLI::Range(-1.0, 1.0))->capture_default_str();
-  sub->add_flag("--no-recenter", o->no_recenter, "Move b only outside span(H) (eq. G7a without G7b)");
+  sub->add_flag("--no-recenter", o->no_recenter, "Move b only outside span(H) (eq. G10a without G10b)");
   sub->add_option("--min-stride", o->cfg.strides.min_stride_s, "Shortest plausible stride, s")->capture_default_str();
   sub->add_option("--max-stride", o->cfg.strides.max_stride_s, "Longest plausible stride, s")->capture_default_str();
   return [o]() { return run_adapt(*o); };
