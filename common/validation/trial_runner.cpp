@@ -54,7 +54,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
   TrialRun out;
   ModelRun& run = out.run;
   out.warmup_end_s = truth.warmup_end_s(model->stats().stride_time_mean_s);
-  const double calibration_end_s = cfg.calibration_s > 0.0 ? trial.time_s(0) + cfg.calibration_s : -HUGE_VAL;
+  const double calibration_end_s = cfg.calibration_walk_s > 0.0 ? trial.time_s(0) + cfg.calibration_walk_s : -HUGE_VAL;
 
   std::optional<CausalDifferentiator6> diff;
   if (cfg.input == InputMode::Causal) diff.emplace(trial.rate_hz, cfg.diff_cutoff_hz);
@@ -108,7 +108,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
 
     const GaitEstimate& e = est.estimate();
     if (e.t_s < calibration_end_s) {  // personalize: these samples adapted the model
-      ++run.excluded["instants_before_calibration_end"];
+      ++run.excluded["instants_in_calibration_walk"];
       continue;
     }
     const bool warm = e.t_s < out.warmup_end_s;
@@ -178,7 +178,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
     if (ev.time_s - kEventLeadS >= calibration_end_s) {
       scored.push_back(ev);
     } else {
-      ++run.excluded["events_before_calibration_end"];
+      ++run.excluded["events_in_calibration_walk"];
     }
   }
   score_events(scored, trial_index, has, snaps, out.warmup_end_s, run);

@@ -36,8 +36,8 @@ void check(const ValidationConfig& cfg) {
     throw std::invalid_argument("validate: snapshot_every_s must be > 0 and snapshot_points >= 2");
   validate(cfg.run.estimator);
   validate(cfg.training);
-  if (!(cfg.calibration_s >= 0.0))
-    throw std::invalid_argument("validate: calibration_s = " + std::to_string(cfg.calibration_s) + " is invalid (allowed: >= 0)");
+  if (!(cfg.calibration_walk_s >= 0.0))
+    throw std::invalid_argument("validate: calibration_walk_s = " + std::to_string(cfg.calibration_walk_s) + " is invalid (allowed: >= 0)");
   validate(cfg.adaptation);
 }
 
@@ -154,6 +154,14 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
+GaitModel calibrated(const GaitModel& model, const Dataset& train, const ValidationConfig& cfg) {
+  if (cfg.calibration.folds == 0) return model;
+  CalibrationConfig cc = cfg.calibration;
+  cc.jobs = cfg.jobs;
+  const CalibrationResult cal = calibrate_uncertainty(train, cfg.training, cfg.run, cc);
+  return cal.factors.calibrated() ? model.with_calibration(cal.factors) : model;
+}
+
 const char* to_string(Protocol p) {
   switch (p) {
     case Protocol::Loso: return "loso";
@@ -210,8 +218,9 @@ ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg) {
   for (std::size_t f = 0; f < res.folds.size(); ++f) {
     Fold& fold = res.folds[f];
     const Dataset train = subset(data, fold.train);
-    auto latent = std::make_shared<const GaitModel>(train_model(train, cfg.training));
+    auto latent = std::make_shared<const GaitModel>(calibrated(train_model(train, cfg.training), train, cfg));
     auto baseline = std::make_shared<const GaitModel>(train_model(train, mean_cfg));
+    fold.calibration = latent->calibration();
     for (const auto& file : latent->provenance().files) fold.training_files.push_back(file.path);
     if (cfg.progress) {
       cfg.progress("fold " + std::to_string(f + 1) + "/" + std::to_string(res.folds.size()) + ": held out " +
@@ -230,9 +239,10 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   if (!model) throw std::invalid_argument("validate: null model");
   ValidationResult res = start_result(data, cfg, Protocol::FixedModel);
   res.latent_modes = model->modes();
-  ValidationConfig run_cfg = cfg;  // scored after calibration_s too: like-for-like with personalize
-  run_cfg.run.calibration_s = cfg.calibration_s;
-  res.config.run.calibration_s = cfg.calibration_s;
+  res.model_calibration = model->calibration();
+  ValidationConfig run_cfg = cfg;  // scored after calibration_walk_s too: like-for-like with personalize
+  run_cfg.run.calibration_walk_s = cfg.calibration_walk_s;
+  res.config.run.calibration_walk_s = cfg.calibration_walk_s;
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
@@ -246,18 +256,18 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
 
 ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
                                   const ValidationConfig& cfg) {
-  if (!(cfg.calibration_s > 0.0)) throw std::invalid_argument("validate: personalize needs calibration_s > 0");
+  if (!(cfg.calibration_walk_s > 0.0)) throw std::invalid_argument("validate: personalize needs calibration_walk_s > 0");
   ValidationResult res = start_result(data, cfg, Protocol::Personalize);
   res.latent_modes = generic.modes();
   ValidationConfig run_cfg = cfg;
-  run_cfg.run.calibration_s = cfg.calibration_s;
-  res.config.run.calibration_s = cfg.calibration_s;
+  run_cfg.run.calibration_walk_s = cfg.calibration_walk_s;
+  res.config.run.calibration_walk_s = cfg.calibration_walk_s;
   std::vector<Job> jobs;
   for (std::size_t t = 0; t < data.trials.size(); ++t) {
-    Dataset calibration;
+    Dataset walk;
     try {
-      calibration.trials.push_back(trial_head(data.trials[t], cfg.calibration_s));
-      auto adapted = std::make_shared<const GaitModel>(adapt_model(generic, base, calibration, cfg.adaptation));
+      walk.trials.push_back(trial_head(data.trials[t], cfg.calibration_walk_s));
+      auto adapted = std::make_shared<const GaitModel>(adapt_model(generic, base, walk, cfg.adaptation));
       jobs.push_back({t, -1, adapted, std::make_shared<const GaitModel>(adapted->mean_only())});
     } catch (const AdaptationError& e) {
       res.trials[t].failure = std::string("adaptation: ") + e.what();

@@ -37,8 +37,9 @@ struct ValidateOpts {
   std::string event_sensor;
   double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
   std::uint64_t sensor_seed = 1;
+  int calibration_folds = validation::CalibrationConfig{}.folds;
   bool no_plots = false;
-  double calibration_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
+  double calibration_walk_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
 };
 
 /// Runs the figure script that CMake copies next to this binary; never fails the command.
@@ -144,6 +145,9 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_option("--calibration-folds", o->calibration_folds,
+                  "loso/lodo: calibrate each fold's uncertainty by cross-validation over its training subjects (0 = off)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
   sub->add_option("--event-sensor", o->event_sensor,
                   "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
   sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
@@ -155,10 +159,10 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--event-sensor-false-rate-hz", o->sensor_false_hz, "Foot sensor: false reports per second and leg")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--event-sensor-seed", o->sensor_seed, "Foot sensor: random seed")->capture_default_str();
-  sub->add_option("--calibration-s", o->calibration_s,
+  sub->add_option("--calibration-s", o->calibration_walk_s,
                   "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
-  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G10")
+  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G20")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -171,9 +175,9 @@ Command add_validate(CLI::App& app) {
       throw std::invalid_argument("validate: --model is only for --protocol fixed-model and personalize (loso and lodo train their own)");
     if (protocol == Protocol::Lodo && o->data.size() < 2)
       throw std::invalid_argument("validate: --protocol lodo needs at least two --data folders (one data set each)");
-    if (protocol == Protocol::Personalize && !(o->calibration_s > 0.0))
+    if (protocol == Protocol::Personalize && !(o->calibration_walk_s > 0.0))
       throw std::invalid_argument("validate: --protocol personalize needs --calibration-s SECONDS > 0");
-    if (!needs_model && o->calibration_s > 0.0)
+    if (!needs_model && o->calibration_walk_s > 0.0)
       throw std::invalid_argument("validate: --calibration-s is for the fixed-model and personalize protocols");
 
     ValidationConfig cfg;
@@ -191,6 +195,7 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.q_x *= o->q_scale;
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
+    cfg.calibration.folds = o->calibration_folds;
     if (!o->event_sensor.empty()) {
       EventSensorConfig& es = cfg.run.event_sensor;
       es.events = parse_event_kinds(o->event_sensor);
@@ -204,7 +209,7 @@ Command add_validate(CLI::App& app) {
                    to_string(es.events).c_str(), o->sensor_delay_ms, o->sensor_jitter_ms, es.miss, es.false_rate_hz);
     }
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
-    cfg.calibration_s = o->calibration_s;
+    cfg.calibration_walk_s = o->calibration_walk_s;
     cfg.adaptation.prior_strides = o->prior_strides;
     const EstimatorConfig& e = cfg.run.estimator;
     std::fprintf(stderr,

@@ -1,4 +1,4 @@
-// Offline personalization (docs/method.md G10, G11): a synthetic subject whose gait lies outside
+// Offline personalization (docs/method.md G20, G21): a synthetic subject whose gait lies outside
 // the synthetic population the generic model was trained on is adapted from ~15 strides of the
 // start of a walk; on a LATER walk of that subject (never seen by adapt) the adapted model must
 // predict TO/HO and the joint angles better than the generic one. Needs no ../shared.
@@ -78,19 +78,19 @@ TEST(Adaptation, UnusualSubjectIsPredictedBetterOnLaterWalking) {
   EXPECT_LT(a_ho, 0.7 * g_ho);
   EXPECT_LT(a_ang, 0.9 * g_ang);
   EXPECT_LE(a.main.phase_rmse_pct(), g.main.phase_rmse_pct() * 1.05);
-  // G10a alone (the latent offset left in x*) is barely better than the control here: the
-  // subject differs mostly along the population's modes, which only G10b moves into b.
+  // G20a alone (the latent offset left in x*) is barely better than the control here: the
+  // subject differs mostly along the population's modes, which only G20b moves into b.
   AdaptationConfig g7a_only;
   g7a_only.recenter_latent = false;
   const ModelRun r = score(later, adapt_model(generic, {}, person, g7a_only));
   const double r_to = median_abs_event_error_ms(r, GaitEvent::TO), r_ho = median_abs_event_error_ms(r, GaitEvent::HO);
-  std::printf("G10a only: TO %.1f ms, HO %.1f ms, angle %.2f %%\n", r_to, r_ho, angle_rms_pct(r));
+  std::printf("G20a only: TO %.1f ms, HO %.1f ms, angle %.2f %%\n", r_to, r_ho, angle_rms_pct(r));
   EXPECT_LT(a_to, 0.7 * r_to);
   EXPECT_LT(a_ho, 0.7 * r_ho);
   EXPECT_LT(a_to, 0.8 * c_to);
   EXPECT_LT(a_ho, 0.8 * c_ho);
   EXPECT_LT(a_ang, 0.9 * angle_rms_pct(c));
-  EXPECT_GE(adapted.sigma2(), generic.sigma2());  // G10c: never more certain than the prior
+  EXPECT_GE(adapted.sigma2(), generic.sigma2());  // G20c: never more certain than the prior
 }
 
 TEST(Adaptation, MeanMovesToThePersonByThePriorWeight) {
@@ -110,7 +110,7 @@ TEST(Adaptation, MeanMovesToThePersonByThePriorWeight) {
   AdaptationConfig only_data;
   only_data.prior_strides = 0.0;
   const GaitModel a0 = adapt_model(generic, {}, person, only_data);
-  EXPECT_NEAR(a0.mean_event_phase(GaitEvent::TO), to_person, 1e-9);  // eq. G10b with n0 = 0
+  EXPECT_NEAR(a0.mean_event_phase(GaitEvent::TO), to_person, 1e-9);  // eq. G20b with n0 = 0
 
   AdaptationConfig cfg;
   cfg.prior_strides = 10.0;
@@ -127,7 +127,7 @@ TEST(Adaptation, MeanMovesToThePersonByThePriorWeight) {
 
 TEST(Adaptation, SigmaNeverDropsBelowTheGenericOne) {
   // A population member fits the generic modes as well as the training set did: its own
-  // residual variance is at or below sigma^2, and G10c keeps the generic value.
+  // residual variance is at or below sigma^2, and G20c keeps the generic value.
   const GaitModel& generic = generic_model();
   Dataset person;
   SynthConfig quiet = walk_config(kCalibrationS, 21, "calib");
@@ -142,8 +142,8 @@ TEST(Adaptation, SigmaNeverDropsBelowTheGenericOne) {
 }
 
 TEST(Adaptation, WithoutRecenteringOnlyTheOutOfSpanPartMoves) {
-  // eq. G10a alone: sum(y_i - H E[x*_i]) leaves the person's latent offset in x*, so TO moves
-  // less than with G10b (recentred), which takes the whole mean.
+  // eq. G20a alone: sum(y_i - H E[x*_i]) leaves the person's latent offset in x*, so TO moves
+  // less than with G20b (recentred), which takes the whole mean.
   const GaitModel& generic = generic_model();
   Dataset person;
   person.trials.push_back(synthesize_walk(unusual_subject(), walk_config(kCalibrationS, 21, "calib")).trial);
@@ -170,6 +170,18 @@ TEST(Adaptation, ProvenanceRoundTripsThroughTheModelFile) {
   EXPECT_DOUBLE_EQ(ad.base_sigma2, generic.sigma2());
   EXPECT_EQ(back.provenance().solver, "map-adapted");
   EXPECT_FALSE(model_from_json(model_to_json(generic)).provenance().adapted_from.has_value());
+  EXPECT_FALSE(adapted.calibration().calibrated());
+
+  // The generic model's G10 uncertainty factors carry over (nothing here can re-learn them).
+  UncertaintyCalibration cal;
+  cal.angle = 1.4;
+  cal.event = {1.1, 1.2, 1.3, 1.5};
+  cal.folds = 5;
+  const GaitModel calibrated = generic.with_calibration(cal);
+  const GaitModel adapted_cal = model_from_json(model_to_json(adapt_model(calibrated, {}, person, AdaptationConfig{})));
+  EXPECT_EQ(adapted_cal.calibration().folds, 5);
+  EXPECT_DOUBLE_EQ(adapted_cal.calibration().angle, 1.4);
+  EXPECT_DOUBLE_EQ(adapted_cal.calibration().event[3], 1.5);
 
   // A damaged record is a format error naming the field, never a half-read model.
   for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
@@ -211,7 +223,7 @@ TEST(Adaptation, BadInputIsRejectedWithAReason) {
   }
   EXPECT_NE(message(swapped).find("another order"), std::string::npos) << message(swapped);
   AdaptationConfig unchecked;
-  unchecked.min_joint_correlation = -1.0;  // G11 off: the caller takes responsibility
+  unchecked.min_joint_correlation = -1.0;  // G21 off: the caller takes responsibility
   EXPECT_EQ(message(flipped, unchecked), "");
   EXPECT_EQ(message(swapped, unchecked), "");
 

@@ -1,5 +1,5 @@
-// `gaitcast validate --protocol personalize`: each trial's first calibration_s adapt the model
-// (docs/method.md G10) and only the rest is scored; fixed-model with the same calibration_s
+// `gaitcast validate --protocol personalize`: each trial's first calibration_walk_s adapt the model
+// (docs/method.md G20) and only the rest is scored; fixed-model with the same calibration_walk_s
 // scores the same part with the generic model. Synthetic, no ../shared.
 #include <gtest/gtest.h>
 
@@ -26,7 +26,7 @@ double median_abs(std::vector<double> e) {
 ValidationConfig personalize_config() {
   ValidationConfig cfg;
   cfg.jobs = 2;
-  cfg.calibration_s = kCalibrationS;
+  cfg.calibration_walk_s = kCalibrationS;
   return cfg;
 }
 
@@ -44,15 +44,15 @@ TEST(Personalize, ScoresOnlyAfterCalibrationAndBeatsTheGenericModel) {
   const ValidationResult g = run_fixed_model(data, std::make_shared<const GaitModel>(generic_model()), cfg);
   for (const ValidationResult* r : {&p, &g}) {
     ASSERT_GT(r->latent.main.instants, 1000);
-    EXPECT_GT(r->latent.excluded.at("instants_before_calibration_end"), 900);
-    EXPECT_GT(r->latent.excluded.at("events_before_calibration_end"), 30);
+    EXPECT_GT(r->latent.excluded.at("instants_in_calibration_walk"), 900);
+    EXPECT_GT(r->latent.excluded.at("events_in_calibration_walk"), 30);
     for (const InstantRecord& rec : r->instants) EXPECT_GE(rec.t_s, t_cal);
     for (const EventError& e : r->latent.main.events[kGrace]) {
       EXPECT_GE(e.t_query_s, t_cal);
       EXPECT_GE(e.t_event_s - kEventLeadS, t_cal);
     }
     const nlohmann::json m = metrics_json(*r);
-    EXPECT_DOUBLE_EQ(m["config"]["calibration_s"].get<double>(), kCalibrationS);
+    EXPECT_DOUBLE_EQ(m["config"]["calibration_walk_s"].get<double>(), kCalibrationS);
   }
   EXPECT_EQ(metrics_json(p)["protocol"], "personalize");
   for (GaitEvent ev : {GaitEvent::TO, GaitEvent::HO}) {
@@ -75,7 +75,7 @@ TEST(Personalize, TrialThatCannotAdaptIsCountedNotFatal) {
   EXPECT_TRUE(r.trials[0].failure.empty());
   EXPECT_GT(r.latent.main.instants, 500);
   ValidationConfig none = personalize_config();
-  none.calibration_s = 0.0;
+  none.calibration_walk_s = 0.0;
   EXPECT_THROW(run_personalized(data, generic_model(), {}, none), std::invalid_argument);
 }
 
