@@ -27,7 +27,7 @@ class AdaptationError : public std::runtime_error {
 struct AdaptationConfig {
   /// n0: prior strength of the generic model, in strides (G20). 0 = the person's strides alone.
   double prior_strides = 10.0;
-  /// G20: also move the latent mean (sum of E[x*_i]) into b, so the estimator's x* ~ N(0, I)
+  /// G20b: also move the latent mean (sum of E[x*_i]) into b, so the estimator's x* ~ N(0, I)
   /// prior is centred on the person. false = eq. G20a only (b moves outside span(H)).
   bool recenter_latent = true;
   /// G21: per joint, the person's mean stride velocity must correlate with the model mean at

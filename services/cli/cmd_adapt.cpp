@@ -79,6 +79,14 @@ int run_adapt(AdaptOptions o) {
   }
   save_model(personal, o.out);
   std::printf("%s\n", report.summary().c_str());
+  for (Joint j : kAllJoints) {
+    const double r = report.joint_correlation[static_cast<std::size_t>(j)];
+    // Passed G21 but barely like the model: the adapted mean carries this joint (wbds ankle: 0.06).
+    if (r < 0.3) {
+      std::fprintf(stderr, "[adapt] note: this person's mean %s velocity correlates only %.2f with the generic model's\n",
+                   to_string(j), r);
+    }
+  }
   if (report.strides() < 10) {
     std::fprintf(stderr, "[adapt] warning: only %d strides; with n0 = %g the generic model still dominates\n",
                  report.strides(), o.cfg.prior_strides);
