@@ -187,22 +187,27 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
   // G21: the mean stride of each joint must look like the model's, and not much more like
   // another joint's (a sign convention or column order other than the trial format's).
   const Eigen::VectorXd ybar = sm.Y.leftCols(3 * d).colwise().mean().transpose();
+  auto corr = [&](Joint data_joint, Joint model_joint) {
+    return correlation(ybar.segment(static_cast<int>(data_joint) * d, d), sp.b.segment(static_cast<int>(model_joint) * d, d));
+  };
+  std::string all = "correlations hip/knee/ankle:";
   for (Joint j : kAllJoints) {
-    const int ji = static_cast<int>(j);
-    const double r = correlation(ybar.segment(ji * d, d), sp.b.segment(ji * d, d));
-    rep.joint_correlation[static_cast<std::size_t>(ji)] = r;
-    if (cfg.min_joint_correlation <= -1.0) continue;  // the check is off
+    rep.joint_correlation[static_cast<std::size_t>(j)] = corr(j, j);
+    all += " " + std::to_string(corr(j, j));
+  }
+  for (Joint j : kAllJoints) {
+    if (cfg.min_joint_correlation <= -1.0) break;  // the check is off
+    const double r = rep.joint_correlation[static_cast<std::size_t>(j)];
     if (!(r >= cfg.min_joint_correlation)) {
       throw AdaptationError(std::string("the data's mean ") + to_string(j) + " velocity over the stride correlates " +
                             std::to_string(r) + " with the model's (need >= " +
                             std::to_string(cfg.min_joint_correlation) +
-                            "): another sign convention (flexion +, dorsiflexion +) or joint layout?\n" +
-                            rep.summary());
+                            "): another sign convention (flexion +, dorsiflexion +) or joint layout, or events "
+                            "not on the angles' time axis? (" + all + ")");
     }
     for (Joint k : kAllJoints) {
-      const int ki = static_cast<int>(k);
-      const double rk = ki == ji ? r : correlation(ybar.segment(ji * d, d), sp.b.segment(ki * d, d));
-      if (rk > r + kSwapMargin) {
+      const double rk = corr(j, k);
+      if (k != j && rk > r + kSwapMargin) {
         throw AdaptationError(std::string("the data's mean ") + to_string(j) + " velocity looks like the model's " +
                               to_string(k) + " (correlation " + std::to_string(rk) + " vs " + std::to_string(r) +
                               "): columns in another order than hip, knee, ankle?");

@@ -170,6 +170,14 @@ add_test(NAME deploy_record_services
 set_tests_properties(deploy_record_services PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED services_model
                      LABELS "deploy;dds;services" ENVIRONMENT "${deploy_env}")
 
+# gaitcast record -> gaitcast adapt: the real encoder-bridge's replay recorded, events added as
+# the .recording.json note says, adapted like the source walk (domain 179).
+add_test(NAME deploy_record_adapt
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_adapt_test.sh $<TARGET_FILE:gaitcast> ${services_bin}
+                 ${deploy_out})
+set_tests_properties(deploy_record_adapt PROPERTIES TIMEOUT 90 LABELS "deploy;dds;services"
+                     ENVIRONMENT "${deploy_env}")
+
 # DDS Security with the real services and clients (domain 177).
 add_test(NAME deploy_secure_services
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_services_test.sh ${services_bin}
