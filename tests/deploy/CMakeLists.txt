@@ -171,7 +171,7 @@ set_tests_properties(deploy_record_services PROPERTIES TIMEOUT 60 FIXTURES_REQUI
                      LABELS "deploy;dds;services" ENVIRONMENT "${deploy_env}")
 
 # gaitcast record -> gaitcast adapt: the real encoder-bridge's replay recorded, events added as
-# the .recording.json note says, adapted like the source walk (domain 179).
+# the .recording.json note says, adapted like the source walk (domain 181).
 add_test(NAME deploy_record_adapt
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_adapt_test.sh $<TARGET_FILE:gaitcast> ${services_bin}
                  ${deploy_out})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `gaitcast record` output goes straight into `gaitcast adapt` (docs/method.md G20): the real
-# encoder-bridge replays a 15 s synthetic walk once (loopback, domain 179); `record` without
+# encoder-bridge replays a 15 s synthetic walk once (loopback, domain 181); `record` without
 # --events writes the trial and its .recording.json note, adapt refuses it (exit 2: no events);
 # then the walk's events are added as the note says (time axis found by matching the recorded
 # angles against the source), and adapt must give the same event means as from the source walk.
@@ -10,7 +10,7 @@ set -euo pipefail
 gaitcast="$1"; bin="$2"; out="$3/record-adapt"
 rm -rf "$out"; mkdir -p "$out/src" "$out/rec" "$out/pop"
 unset GAITCAST_DDS_PROFILE FASTRTPS_DEFAULT_PROFILES_FILE
-export GAITCAST_DDS_DOMAIN=179 GAITCAST_DDS_TRANSPORTS=udp
+export GAITCAST_DDS_DOMAIN=181 GAITCAST_DDS_TRANSPORTS=udp
 pids=()
 cleanup() { local p; for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
