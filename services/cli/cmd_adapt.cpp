@@ -54,7 +54,12 @@ int run_adapt(AdaptOptions o) {
     data = load_dataset(o.data);
   } catch (const std::exception& e) {
     const std::string what = e.what();
-    return fail(is_layout_error(what) ? "the data is not in the trial format (" + what + ")" : what);
+    if (is_layout_error(what)) return fail("the data is not in the trial format (" + what + ")");
+    if (what.find("events file not found") != std::string::npos) {
+      return fail(what + "\n  (`gaitcast record` without --events writes none: add <trial>_events.csv, time_s on the "
+                         "trial's axis, as its .recording.json says)");
+    }
+    return fail(what);
   }
   std::fprintf(stderr, "[adapt] %s\n", data.report.summary().c_str());
   for (const auto& e : data.report.entries) {

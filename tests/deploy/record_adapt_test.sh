@@ -35,6 +35,7 @@ rc=0
 "$gaitcast" adapt --model "$out/generic.json" --data "$out/rec" --out "$out/x.json" 2>"$out/adapt0.err" || rc=$?
 [ "$rc" = 2 ] || fail "adapt without events: exit $rc, expected 2"
 grep -q "events file not found" "$out/adapt0.err" || fail "adapt without events: $(cat "$out/adapt0.err")"
+grep -q "without --events writes none" "$out/adapt0.err" || fail "adapt without events gives no hint"
 
 # Every recorded trial (a late sample splits the recording) gets the source's events on its axis.
 python3 - "$out/src/synth01_walk.csv" "$out/rec" <<'PY'
