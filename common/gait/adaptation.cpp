@@ -14,7 +14,7 @@ namespace gaitcast {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// G21: a joint whose mean correlates this much better with another joint of the model than
+/// G41: a joint whose mean correlates this much better with another joint of the model than
 /// with its own is taken for swapped columns.
 constexpr double kSwapMargin = 0.3;
 
@@ -55,7 +55,7 @@ StrideSpace stride_space(const GaitModel& model) {
 }
 
 /// E-step of PPCA (eq. 6) on the observed (finite) entries of one stride: posterior mean of
-/// x* and the expected squared residual E||y_o - b_o - H_o x*||^2 (eq. G20c).
+/// x* and the expected squared residual E||y_o - b_o - H_o x*||^2 (eq. G40c).
 struct Posterior {
   Eigen::VectorXd mean;   ///< E[x* | y_o]
   Eigen::VectorXd completed;  ///< y with missing entries replaced by H E[x*] + b
@@ -184,7 +184,7 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
   const StrideSpace sp = stride_space(generic);
   const double sigma2 = generic.sigma2();
 
-  // G21: the mean stride of each joint must look like the model's, and not much more like
+  // G41: the mean stride of each joint must look like the model's, and not much more like
   // another joint's (a sign convention or column order other than the trial format's).
   const Eigen::VectorXd ybar = sm.Y.leftCols(3 * d).colwise().mean().transpose();
   auto corr = [&](Joint data_joint, Joint model_joint) {
@@ -215,7 +215,7 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
     }
   }
 
-  // G20: E-step under the generic model, then the conjugate MAP update of b (eq. G20a/G20b).
+  // G40: E-step under the generic model, then the conjugate MAP update of b (eq. G40a/G40b).
   const double n0 = cfg.prior_strides;
   Eigen::VectorXd sum = n0 * sp.b;
   Eigen::VectorXd weight = Eigen::VectorXd::Constant(D, n0);
@@ -223,7 +223,7 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
     const Eigen::VectorXd y = sm.Y.row(i).transpose();
     const Posterior p = posterior(y, sp, sigma2);
     Eigen::VectorXd contribution = p.completed;
-    if (!cfg.recenter_latent && m > 0) contribution -= sp.H * p.mean;  // G20a: y_i - H E[x*_i]
+    if (!cfg.recenter_latent && m > 0) contribution -= sp.H * p.mean;  // G40a: y_i - H E[x*_i]
     for (Eigen::Index c = 0; c < D; ++c) {
       // An event the generic model lacks keeps its (unused) mean; a missing entry of a modelled
       // one contributes its conditional mean H E[x*_i] + b (the E-step's imputation).
@@ -236,7 +236,7 @@ GaitModel adapt_model(const GaitModel& generic, const BaseModelInfo& base, const
   for (Eigen::Index c = 0; c < D; ++c)
     if (weight(c) > 0.0) b_new(c) = sum(c) / weight(c);
 
-  // G20c: sigma^2 from the person's residuals under the adapted mean, pooled with n0 strides
+  // G40c: sigma^2 from the person's residuals under the adapted mean, pooled with n0 strides
   // at the generic value, and never below it (a few strides would otherwise look too certain).
   StrideSpace adapted = sp;
   adapted.b = b_new;

@@ -14,6 +14,14 @@ add_library(gaitcast_validation STATIC
   lodo.cpp
   calibration.cpp
   report_lodo.cpp
+  peers/peer_baseline.cpp
+  peers/hip_peak_detector.cpp
+  peers/timer_peer.cpp
+  peers/adaptive_oscillator.cpp
+  peers/peer_training.cpp
+  peers/peer_runner.cpp
+  peers/peer_validation.cpp
+  peers/peer_report.cpp
 )
 target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)

@@ -27,7 +27,9 @@ std::vector<LodoFold> run_lodo(const std::vector<NamedDataset>& sets, const Vali
     }
     if (cfg.progress) cfg.progress("data set " + std::to_string(k + 1) + "/" + std::to_string(sets.size()) + ": held out " + fold.held_out);
     auto model = std::make_shared<const GaitModel>(calibrated(train_model(train, cfg.training), train, cfg));
-    fold.result = run_fixed_model(sets[k].data, model, cfg);
+    ValidationConfig fold_cfg = cfg;  // the peers are fitted on the same training sets (G21-G22)
+    if (fold_cfg.peers.enabled) fold_cfg.peers.fixed_model_training = std::make_shared<const Dataset>(train);
+    fold.result = run_fixed_model(sets[k].data, model, fold_cfg);
     fold.result.protocol = Protocol::Lodo;
     fold.result.model_path = "trained on the other data sets";
     Fold info;

@@ -18,11 +18,12 @@
 #include "gait/adaptation.hpp"
 #include "gait/training.hpp"
 #include "validation/calibration.hpp"
+#include "validation/peers/peer_validation.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
 
-/// Personalize: per trial, the generic model adapted (docs/method.md G20) from the trial's first
+/// Personalize: per trial, the generic model adapted (docs/method.md G40) from the trial's first
 /// calibration_walk_s, scored on the rest only.
 enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2, Personalize = 3 };
 const char* to_string(Protocol p);  ///< "loso", "fixed-model", "lodo" (lodo.hpp), "personalize"
@@ -38,10 +39,11 @@ struct ValidationConfig {
   /// G10: each fold's model is calibrated by cross-validation over its own training subjects
   /// (nested: the held-out subject or data set is never used). folds = 0 leaves them uncalibrated.
   CalibrationConfig calibration;
+  PeerValidationConfig peers;       ///< the peer baselines (timer, adaptive oscillators), fitted on the training folds
   /// Personalize: seconds at the start of each trial that adapt the model (and are not scored;
   /// run.calibration_walk_s). Fixed model: > 0 scores the same part only, for a like-for-like generic run.
   double calibration_walk_s = 0.0;
-  AdaptationConfig adaptation;      ///< personalize: the G20 update
+  AdaptationConfig adaptation;      ///< personalize: the G40 update
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -80,6 +82,7 @@ struct ValidationResult {
   int figure_trial = -1;
   int latent_modes = 0;
   double wall_s = 0;
+  PeerResults peers;  ///< the peer baselines, scored like the latent model
 };
 
 /// One fold per subject (sorted by id); each test set holds that subject's trials, each training

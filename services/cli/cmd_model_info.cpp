@@ -96,7 +96,7 @@ Command add_model_info(CLI::App& app) {
     std::printf("    %zu files hashed (sha256); %zu files rejected\n", pv.files.size(), pv.files_rejected.size());
     if (pv.adapted_from) {
       const ModelAdaptation& a = *pv.adapted_from;
-      std::printf("  adapted (docs/method.md G20) from %s (sha256 %s; %d subjects, %d strides, sigma2 %.4g)\n",
+      std::printf("  adapted (docs/method.md G40) from %s (sha256 %s; %d subjects, %d strides, sigma2 %.4g)\n",
                   a.base_model.c_str(), a.base_model_sha256.c_str(), a.base_subjects, a.base_strides_used,
                   a.base_sigma2);
       std::printf("    with %d strides of this person, prior strength n0 = %g strides%s\n", a.strides,

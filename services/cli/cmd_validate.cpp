@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using namespace gaitcast::validation;
 
 struct ValidateOpts {
-  std::vector<std::string> data;
+  std::vector<std::string> data, peer_train_data;
   std::string protocol, model, out, input = "causal", formulation = "condensed", event_rule = "grace";
   std::string figure_trial;
   int jobs = 1;
@@ -38,7 +38,7 @@ struct ValidateOpts {
   double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
   std::uint64_t sensor_seed = 1;
   int calibration_folds = validation::CalibrationConfig{}.folds;
-  bool no_plots = false;
+  bool no_plots = false, no_peers = false;
   double calibration_walk_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
 };
 
@@ -91,6 +91,16 @@ void print_summary(const nlohmann::json& m) {
   std::printf("phase RMSE %.2f %%; coverage angle %.3f velocity %.3f events %.3f; step p50 %.0f us p99 %.0f us\n",
               f(m["phase_rmse_pct"]), f(m["interval_coverage_95"]["angle"]), f(m["interval_coverage_95"]["velocity"]),
               f(m["interval_coverage_95"]["events"]), f(m["step_time_us"]["p50"]), f(m["step_time_us"]["p99"]));
+  const nlohmann::json& p = m["peers"];
+  if (p.contains("not_run")) std::printf("peers: not run (%s)\n", p["not_run"].get<std::string>().c_str());
+  for (const char* name : {"timer", "adaptive_oscillator"}) {
+    if (!p.contains(name)) continue;
+    const nlohmann::json& q = p[name];
+    const nlohmann::json ic = q["events"].contains("IC") ? q["events"]["IC"] : nlohmann::json::object();
+    std::printf("peer %s: phase RMSE %.2f %%, IC median %.1f ms IQR %.1f ms n %d, %lld instants without prediction\n",
+                name, f(q["phase_rmse_pct"]), f(ic.value("median_ms", nlohmann::json())), f(ic.value("iqr_ms", nlohmann::json())),
+                ic.value("n", 0), static_cast<long long>(q["instants_without_prediction"].get<std::int64_t>()));
+  }
 }
 
 int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::chrono::steady_clock::time_point t0) {
@@ -148,6 +158,10 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--calibration-folds", o->calibration_folds,
                   "loso/lodo: calibrate each fold's uncertainty by cross-validation over its training subjects (0 = off)")
       ->check(CLI::Range(0, 100))->capture_default_str();
+  sub->add_flag("--no-peers", o->no_peers, "Do not run the peer baselines (timer, adaptive oscillators)");
+  sub->add_option("--peer-train-data", o->peer_train_data,
+                  "fixed-model: folder(s) of trials to fit the peers on (normally the model's training data)")
+      ->expected(1, -1);
   sub->add_option("--event-sensor", o->event_sensor,
                   "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
   sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
@@ -162,7 +176,7 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--calibration-s", o->calibration_walk_s,
                   "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
-  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G20")
+  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G40")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -171,6 +185,8 @@ Command add_validate(CLI::App& app) {
     const bool needs_model = protocol == Protocol::FixedModel || protocol == Protocol::Personalize;
     if (needs_model && o->model.empty())
       throw std::invalid_argument(std::string("validate: --protocol ") + to_string(protocol) + " needs --model MODEL.json");
+    if (protocol != Protocol::FixedModel && !o->peer_train_data.empty())
+      throw std::invalid_argument("validate: --peer-train-data is only for --protocol fixed-model (loso and lodo fit the peers on their training sets)");
     if (!needs_model && !o->model.empty())
       throw std::invalid_argument("validate: --model is only for --protocol fixed-model and personalize (loso and lodo train their own)");
     if (protocol == Protocol::Lodo && o->data.size() < 2)
@@ -184,6 +200,7 @@ Command add_validate(CLI::App& app) {
     cfg.jobs = o->jobs;
     cfg.baseline_q_factor = o->baseline_q_factor;
     cfg.figure_trial = o->figure_trial;
+    cfg.peers.enabled = !o->no_peers;
     cfg.training.modes = o->modes;
     cfg.run.input = parse_input_mode(o->input);
     cfg.run.diff_cutoff_hz = o->diff_cutoff_hz;
@@ -218,9 +235,14 @@ Command add_validate(CLI::App& app) {
                  to_string(protocol), o->input.c_str(), cfg.run.diff_cutoff_hz, to_string(e.formulation), e.window, e.q_v,
                  e.q_s, e.q_x, e.adapt_q_factor, cfg.baseline_q_factor, o->event_rule.c_str(), cfg.jobs);
 
+    std::fprintf(stderr, "[validate] peer baselines: %s\n", cfg.peers.enabled ? "timer, adaptive_oscillator" : "off (--no-peers)");
     if (protocol == Protocol::Lodo) return run_lodo_command(*o, cfg, t0);
     const Dataset data = load_dataset(o->data);
     std::fprintf(stderr, "[validate] %s\n", data.report.summary().c_str());
+    if (!o->peer_train_data.empty() && cfg.peers.enabled) {
+      cfg.peers.fixed_model_training = std::make_shared<const Dataset>(load_dataset(o->peer_train_data));
+      std::fprintf(stderr, "[validate] peer training data: %s\n", cfg.peers.fixed_model_training->report.summary().c_str());
+    }
     ValidationResult res;
     if (protocol == Protocol::Loso) {
       res = run_loso(data, cfg);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `gaitcast record` output goes straight into `gaitcast adapt` (docs/method.md G20): the real
+# `gaitcast record` output goes straight into `gaitcast adapt` (docs/method.md G40): the real
 # encoder-bridge replays a 15 s synthetic walk once (loopback, domain 181); `record` without
 # --events writes the trial and its .recording.json note, adapt refuses it (exit 2: no events);
 # then the walk's events are added as the note says (time axis found by matching the recorded

@@ -21,6 +21,7 @@ gaitcast_add_test(test_predictor SOURCES test_predictor.cpp)
 gaitcast_add_test(test_validation_metrics SOURCES test_validation_metrics.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_loso SOURCES test_loso.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_training SOURCES test_training.cpp)
+gaitcast_add_test(test_peers SOURCES test_peers_timer.cpp test_peers_oscillator.cpp test_peers_validation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_validation_regression SOURCES test_validation_regression.cpp LIBS gaitcast_validation)
 # Inputs found by the fuzzers (tests/fuzz/regressions), with their expected outcome.
 gaitcast_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp)
@@ -28,7 +29,7 @@ gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)
 gaitcast_add_test(test_sensed_events SOURCES test_sensed_events.cpp)
 gaitcast_add_test(test_event_sensor_validation SOURCES test_event_sensor_validation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_calibration SOURCES test_calibration.cpp LIBS gaitcast_validation)
-# Offline personalization (gaitcast adapt, docs/method.md G20/G21), scored with the validation library;
+# Offline personalization (gaitcast adapt, docs/method.md G40/G41), scored with the validation library;
 # the record-format test writes its folder with gaitcast record's DDS-free session code.
 gaitcast_add_test(test_adaptation SOURCES test_adaptation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_adaptation_record SOURCES test_adaptation_record.cpp LIBS gaitcast_record)

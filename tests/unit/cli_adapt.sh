@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # gaitcast adapt end to end on synthetic subjects: success writes a model whose model-info names
-# the generic model's sha256; each kind of bad input exits 2 with its reason (docs/method.md G21).
+# the generic model's sha256; each kind of bad input exits 2 with its reason (docs/method.md G41).
 # Usage: cli_adapt.sh <path to gaitcast>
 set -euo pipefail
 G="$1"
@@ -23,7 +23,7 @@ expect_exit() {
 
 "$G" adapt --model "$W/generic.json" --data "$W/person" --out "$W/personal.json" >"$W/out" 2>"$W/err" ||
   { cat "$W/err" >&2; fail "adapt on good data"; }
-"$G" model-info "$W/personal.json" | grep -q "adapted (docs/method.md G20) from" || fail "model-info: no adaptation"
+"$G" model-info "$W/personal.json" | grep -q "adapted (docs/method.md G40) from" || fail "model-info: no adaptation"
 sha="$(sha256sum "$W/generic.json" | cut -d' ' -f1)"
 "$G" model-info --json "$W/personal.json" | grep -q "\"sha256\": \"$sha\"" || fail "model-info --json: base sha256"
 

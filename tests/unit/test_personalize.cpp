@@ -1,5 +1,5 @@
 // `gaitcast validate --protocol personalize`: each trial's first calibration_walk_s adapt the model
-// (docs/method.md G20) and only the rest is scored; fixed-model with the same calibration_walk_s
+// (docs/method.md G40) and only the rest is scored; fixed-model with the same calibration_walk_s
 // scores the same part with the generic model. Synthetic, no ../shared.
 #include <gtest/gtest.h>
 
