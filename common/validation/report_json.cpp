@@ -112,7 +112,10 @@ json config_json(const ValidationConfig& c) {
           {"baseline_q_factor", c.baseline_q_factor},
           {"event_sensor", event_sensor_json(c.run.event_sensor)},
           {"calibration", {{"folds", c.calibration.folds}, {"target", c.calibration.target}}},
-          {"jobs", c.jobs}};
+          {"jobs", c.jobs},
+          // Scored only after each trial's first calibration_walk_s (personalize adapts from them).
+          {"calibration_walk_s", c.calibration_walk_s},
+          {"adaptation", {{"prior_strides", c.adaptation.prior_strides}, {"recenter_latent", c.adaptation.recenter_latent}}}};
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "data/trial_io.hpp"
+#include "gait/adaptation.hpp"
 #include "gait/training.hpp"
 #include "validation/calibration.hpp"
 #include "validation/peers/peer_validation.hpp"
@@ -22,8 +23,10 @@
 
 namespace gaitcast::validation {
 
-enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2 };
-const char* to_string(Protocol p);                 ///< "loso", "fixed-model", "lodo" (lodo.hpp)
+/// Personalize: per trial, the generic model adapted (docs/method.md G40) from the trial's first
+/// calibration_walk_s, scored on the rest only.
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2, Personalize = 3 };
+const char* to_string(Protocol p);  ///< "loso", "fixed-model", "lodo" (lodo.hpp), "personalize"
 Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
 
 struct ValidationConfig {
@@ -37,6 +40,10 @@ struct ValidationConfig {
   /// (nested: the held-out subject or data set is never used). folds = 0 leaves them uncalibrated.
   CalibrationConfig calibration;
   PeerValidationConfig peers;       ///< the peer baselines (timer, adaptive oscillators), fitted on the training folds
+  /// Personalize: seconds at the start of each trial that adapt the model (and are not scored;
+  /// run.calibration_walk_s). Fixed model: > 0 scores the same part only, for a like-for-like generic run.
+  double calibration_walk_s = 0.0;
+  AdaptationConfig adaptation;      ///< personalize: the G40 update
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -92,5 +99,10 @@ GaitModel calibrated(const GaitModel& model, const Dataset& train, const Validat
 ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg);
 ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const GaitModel> model,
                                  const ValidationConfig& cfg);
+/// Per trial: `generic` adapted from its first cfg.calibration_walk_s (angles and events), run over
+/// the whole trial, scored after calibration; the baseline is the adapted model's mean. A trial
+/// whose calibration part cannot adapt the model is counted as failed with the reason.
+ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
+                                  const ValidationConfig& cfg);
 
 }  // namespace gaitcast::validation

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data/sha256.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
 #include "data/event_sensor_sim.hpp"
@@ -38,6 +39,7 @@ struct ValidateOpts {
   std::uint64_t sensor_seed = 1;
   int calibration_folds = validation::CalibrationConfig{}.folds;
   bool no_plots = false, no_peers = false;
+  double calibration_walk_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
 };
 
 /// Runs the figure script that CMake copies next to this binary; never fails the command.
@@ -127,13 +129,15 @@ int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::ch
 }  // namespace
 
 Command add_validate(CLI::App& app) {
-  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO or fixed model) on recorded trials");
+  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO, fixed model, or personalized) on recorded trials");
   auto o = std::make_shared<ValidateOpts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
   sub->add_option("--out", o->out, "Output folder (metrics.json, report.md, CSVs, PNGs)")->required();
-  sub->add_option("--protocol", o->protocol, "loso, fixed-model or lodo (leave one data folder out; default: fixed-model with --model, else loso)")
-      ->check(CLI::IsMember({"loso", "fixed-model", "lodo"}));
-  sub->add_option("--model", o->model, "Model file for the fixed-model protocol");
+  sub->add_option("--protocol", o->protocol,
+                  "loso, fixed-model, lodo (leave one data folder out) or personalize (default: fixed-model with "
+                  "--model, else loso)")
+      ->check(CLI::IsMember({"loso", "fixed-model", "lodo", "personalize"}));
+  sub->add_option("--model", o->model, "Model file for the fixed-model and personalize protocols (the generic one)");
   sub->add_option("--jobs", o->jobs, "Worker threads (trials run in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--input", o->input, "Estimator input: causal (online differentiator) or zero-lag (filtfilt)")
       ->check(CLI::IsMember({"causal", "zero-lag"}))->capture_default_str();
@@ -169,18 +173,28 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--event-sensor-false-rate-hz", o->sensor_false_hz, "Foot sensor: false reports per second and leg")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--event-sensor-seed", o->sensor_seed, "Foot sensor: random seed")->capture_default_str();
+  sub->add_option("--calibration-s", o->calibration_walk_s,
+                  "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G40")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
                                                   : parse_protocol(o->protocol);
-    if (protocol == Protocol::FixedModel && o->model.empty())
-      throw std::invalid_argument("validate: --protocol fixed-model needs --model MODEL.json");
+    const bool needs_model = protocol == Protocol::FixedModel || protocol == Protocol::Personalize;
+    if (needs_model && o->model.empty())
+      throw std::invalid_argument(std::string("validate: --protocol ") + to_string(protocol) + " needs --model MODEL.json");
     if (protocol != Protocol::FixedModel && !o->peer_train_data.empty())
       throw std::invalid_argument("validate: --peer-train-data is only for --protocol fixed-model (loso and lodo fit the peers on their training sets)");
-    if (protocol != Protocol::FixedModel && !o->model.empty())
-      throw std::invalid_argument("validate: --model is only for --protocol fixed-model (loso and lodo train their own)");
+    if (!needs_model && !o->model.empty())
+      throw std::invalid_argument("validate: --model is only for --protocol fixed-model and personalize (loso and lodo train their own)");
     if (protocol == Protocol::Lodo && o->data.size() < 2)
       throw std::invalid_argument("validate: --protocol lodo needs at least two --data folders (one data set each)");
+    if (protocol == Protocol::Personalize && !(o->calibration_walk_s > 0.0))
+      throw std::invalid_argument("validate: --protocol personalize needs --calibration-s SECONDS > 0");
+    if (!needs_model && o->calibration_walk_s > 0.0)
+      throw std::invalid_argument("validate: --calibration-s is for the fixed-model and personalize protocols");
 
     ValidationConfig cfg;
     cfg.jobs = o->jobs;
@@ -212,6 +226,8 @@ Command add_validate(CLI::App& app) {
                    to_string(es.events).c_str(), o->sensor_delay_ms, o->sensor_jitter_ms, es.miss, es.false_rate_hz);
     }
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
+    cfg.calibration_walk_s = o->calibration_walk_s;
+    cfg.adaptation.prior_strides = o->prior_strides;
     const EstimatorConfig& e = cfg.run.estimator;
     std::fprintf(stderr,
                  "[validate] protocol %s, input %s (diff cutoff %.1f Hz), MHE %s N=%d, q_v %.3g q_s %.3g q_x %.3g, "
@@ -233,7 +249,8 @@ Command add_validate(CLI::App& app) {
     } else {
       auto model = std::make_shared<const GaitModel>(load_model(o->model));
       std::fprintf(stderr, "[validate] model %s: m = %d, K = %d\n", o->model.c_str(), model->modes(), model->harmonics());
-      res = run_fixed_model(data, model, cfg);
+      res = protocol == Protocol::Personalize ? run_personalized(data, *model, {o->model, sha256_file(o->model)}, cfg)
+                                              : run_fixed_model(data, model, cfg);
       res.model_path = o->model;
     }
     write_outputs(res, o->out);

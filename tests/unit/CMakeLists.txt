@@ -29,3 +29,10 @@ gaitcast_add_test(test_estimator_faults SOURCES test_estimator_faults.cpp)
 gaitcast_add_test(test_sensed_events SOURCES test_sensed_events.cpp)
 gaitcast_add_test(test_event_sensor_validation SOURCES test_event_sensor_validation.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_calibration SOURCES test_calibration.cpp LIBS gaitcast_validation)
+# Offline personalization (gaitcast adapt, docs/method.md G40/G41), scored with the validation library;
+# the record-format test writes its folder with gaitcast record's DDS-free session code.
+gaitcast_add_test(test_adaptation SOURCES test_adaptation.cpp LIBS gaitcast_validation)
+gaitcast_add_test(test_adaptation_record SOURCES test_adaptation_record.cpp LIBS gaitcast_record)
+add_test(NAME cli_adapt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adapt.sh $<TARGET_FILE:gaitcast>)
+set_tests_properties(cli_adapt PROPERTIES TIMEOUT 120)
+gaitcast_add_test(test_personalize SOURCES test_personalize.cpp LIBS gaitcast_validation)
