@@ -15,6 +15,7 @@ add_library(gaitcast_core STATIC
   gait/arrival_cost.cpp
   gait/estimator.cpp
   gait/estimator_startup.cpp
+  gait/estimator_events.cpp
   gait/predictor.cpp
   gait/sensed_events.cpp
   data/sha256.cpp

@@ -191,7 +191,7 @@ void GaitEstimator::start_initialization(bool diverged) {
   est_.diverged = diverged;
   ++est_.reinitializations;
   sensed_.restart();  // the same subject: keep its event timings (G9), forget the order history
-  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
+  publish_sensed();
   window_.clear();
   have_solution_ = false;
   have_scaling_ = false;
@@ -217,6 +217,7 @@ void GaitEstimator::track(const VelocitySample& s) {
   window_.push_back(s);
   solve_window();
   publish_current(s.t_s);
+  note_forecasts();
 }
 
 void GaitEstimator::absorb_leaving_sample() {
@@ -402,72 +403,6 @@ void GaitEstimator::update_conformance(const VelocitySample& s) {
     pending_reinit_ = true;
     pending_diverged_ = true;
   }
-}
-
-std::uint64_t GaitEstimator::events_rejected() const {
-  std::uint64_t n = 0;
-  for (int v = 1; v < kEventVerdicts; ++v) n += sensed_.counted(static_cast<EventVerdict>(v));
-  return n;
-}
-
-EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
-  EventVerdict verdict = EventVerdict::Accepted;
-  if (!std::isfinite(ev.t_s) || !std::isfinite(ev.confidence)) {
-    verdict = EventVerdict::NonFinite;
-  } else if (!model_->has_event(ev.event)) {
-    verdict = EventVerdict::Unsupported;
-  } else if (est_.mode != EstimatorMode::Tracking) {
-    verdict = EventVerdict::NotTracking;
-  } else {
-    verdict = sensed_.screen(ev, last_t_, est_.v());
-  }
-  if (verdict == EventVerdict::Accepted) verdict = fuse_event(ev);
-  sensed_.count(verdict);
-  est_.sensed_events_used = sensed_.used();
-  std::array<double, kEvents> model_phase{};
-  for (GaitEvent e : kAllEvents) model_phase[static_cast<std::size_t>(e)] = model_->has_event(e) ? model_->mean_event_phase(e) : 0.0;
-  est_.event_phase_offset = sensed_.offsets(model_phase);
-  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
-  return verdict;
-}
-
-EventVerdict GaitEstimator::fuse_event(const EventObservation& ev) {
-  // y = s_leg(t_e) - H_ev x* = b_ev + offset + k, with s_leg(t_e) = s_l(t) + v (t_e - t) - [ds].
-  const int m = model_->modes();
-  auto row_at = [&](double t_ref) {
-    Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(n_);
-    a(kIdxV) = ev.t_s - t_ref;
-    a(kIdxSl) = 1.0;
-    if (ev.leg == Leg::Right) a(kIdxDs) = -1.0;
-    if (m > 0) a.segment(kIdxLatent, m) = -model_->event_phase_gradient(ev.event);
-    return a;
-  };
-  const double base = model_->mean_event_phase(ev.event) + sensed_.offset(ev.leg, ev.event);
-  // r over the NIS baseline: the prior is that much too confident on this subject (G8).
-  const double r = (cfg_.event_sigma * cfg_.event_sigma + model_->event_noise_variance(ev.event)) / ev.confidence /
-                   std::max(1.0, est_.variance_scale);
-  // G8: gate on the current estimate, which has seen every sample so far.
-  const Eigen::RowVectorXd a_now = row_at(est_.t_s);
-  const double predicted_now = a_now.dot(est_.x);
-  const double k = std::round(predicted_now - base);  // which cycle's event this is
-  const double innovation = base + k - predicted_now;
-  const double s = (a_now * est_.P * a_now.transpose())(0, 0) * std::max(1.0, est_.variance_scale) + r;
-  if (std::abs(innovation) > std::max(cfg_.sensed.gate_min_cycles, cfg_.sensed.gate_sigmas * std::sqrt(s)))
-    return EventVerdict::Inconsistent;
-  const Eigen::RowVectorXd a = row_at(arrival_.time());
-  arrival_.absorb_scalar(a, base + k - a.dot(arrival_.mean()), r);
-  // Stride frequency from consecutive sensed events of one kind and leg (G8): 1 / interval.
-  const double t_prev = sensed_.last_time(ev.leg, ev.event);
-  if (std::isfinite(t_prev) && ev.t_s - t_prev > 0.5 / est_.v() && ev.t_s - t_prev < 1.5 / est_.v()) {
-    Eigen::RowVectorXd av = Eigen::RowVectorXd::Zero(n_);
-    av(kIdxV) = 1.0;
-    const double v_obs = 1.0 / (ev.t_s - t_prev);
-    const double rv = std::pow(cfg_.sensed.stride_cv * v_obs, 2) / std::max(1.0, est_.variance_scale);
-    arrival_.absorb_scalar(av, v_obs - arrival_.mean()(kIdxV), rv);
-  }
-  const double residual = predicted_now - model_->mean_event_phase(ev.event);
-  sensed_.accept(ev, residual - std::round(residual));
-  return EventVerdict::Accepted;
 }
 
 double GaitEstimator::window_cost(const Eigen::VectorXd& x, Eigen::VectorXd* grad) {

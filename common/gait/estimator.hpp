@@ -80,6 +80,8 @@ class GaitEstimator {
   void publish_current(double t);
   void absorb_leaving_sample();
   EventVerdict fuse_event(const EventObservation& ev);
+  void publish_sensed();
+  void note_forecasts();
   double measurement_variance(double v) const;
   double grid_cost(double s0, double v, double ds) const;
 

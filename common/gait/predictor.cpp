@@ -116,7 +116,16 @@ namespace {
 /// G11: the foot sensor's own forecast (last sensed event of the kind + whole sensed strides)
 /// fused with the model's by inverse variance, when both refer to the same event.
 void fuse_sensed_timing(const SensedTiming& st, GaitEvent ev, double t_now, EventTiming& et) {
-  const double last = st.last_s[static_cast<std::size_t>(ev)];
+  const auto k = static_cast<std::size_t>(ev);
+  // G13: the model's forecast errors near the lead, as seen on this subject's sensed events:
+  // remove their mean and widen to their spread, in proportion to how far ahead this forecast is.
+  if (std::isfinite(st.forecast_bias_s[k]) && et.time_to_s > 0.0) {
+    const double scale = std::min(et.time_to_s / kForecastLeadS, 2.0);
+    et.at_s -= scale * st.forecast_bias_s[k];
+    et.time_to_s = et.at_s - t_now;
+    et.std_s = std::max(et.std_s, scale * st.forecast_sd_s[k]);
+  }
+  const double last = st.last_s[k];
   const double T = st.stride_s;
   if (!std::isfinite(last) || !std::isfinite(T) || !(T > 0.0) || !(et.std_s > 0.0)) return;
   const double n = std::max(1.0, std::round((et.at_s - last) / T));

@@ -59,16 +59,28 @@ EventVerdict SensedEventTracker::screen(const EventObservation& ev, double newes
   return EventVerdict::Accepted;
 }
 
-void SensedEventTracker::accept(const EventObservation& ev, double residual) {
+void SensedEventTracker::accept(const EventObservation& ev, double residual, double v) {
   const auto leg = static_cast<std::size_t>(ev.leg), kind = static_cast<std::size_t>(ev.event);
   // G11: a stride duration from consecutive sensed ICs (screen() already refused ones too close).
-  if (ev.event == GaitEvent::IC && !std::isnan(last_t_[leg][kind]) && ev.t_s - last_t_[leg][kind] < 5.0) {
+  const double interval = ev.t_s - last_t_[leg][kind];
+  if (ev.event == GaitEvent::IC && !std::isnan(interval) && interval < 5.0 &&
+      (v <= 0.0 || (interval * v > 0.6 && interval * v < 1.5))) {
     auto& ring = interval_[leg];
     if (intervals_[leg] == kIntervals) std::rotate(ring.begin(), ring.begin() + 1, ring.end());
     else ++intervals_[leg];
-    ring[static_cast<std::size_t>(intervals_[leg] - 1)] = ev.t_s - last_t_[leg][kind];
+    ring[static_cast<std::size_t>(intervals_[leg] - 1)] = interval;
   }
   last_t_[leg][kind] = ev.t_s;
+  // G13: score the model's forecast of this event, if one was made near the lead.
+  Forecast& f = forecast_[leg][kind];
+  if (std::isfinite(f.at_s) && std::abs(f.at_s - ev.t_s) < 0.5) {
+    ForecastErrors& e = forecast_err_[leg][kind];
+    const double err = f.at_s - ev.t_s;
+    const double rate = std::max(cfg_.timing_rate, 1.0 / static_cast<double>(++e.n));
+    e.mean += rate * (err - e.mean);
+    e.mean_sq += rate * (err * err - e.mean_sq);
+  }
+  f = Forecast{};
   // G9: a slow average of where this subject's sensed event falls in the model's phase; the
   // stride-to-stride part stays in the estimator's phase through the measurement itself.
   // A running mean over the first events (1/k), then the slow average: short walks learn it too.
@@ -103,18 +115,39 @@ void SensedEventTracker::reset() {
   restart();
   for (auto& leg : offset_) leg.fill(0.0);
   for (auto& leg : offset_events_) leg.fill(0);
+  for (auto& leg : forecast_err_) leg.fill(ForecastErrors{});
   counts_.fill(0);
 }
 
 void SensedEventTracker::restart() {
   for (auto& leg : last_t_) leg.fill(kNaN);
+  for (auto& leg : forecast_) leg.fill(Forecast{});
   intervals_.fill(0);
+}
+
+void SensedEventTracker::note_forecast(Leg leg, GaitEvent ev, double t_s, double time_to_s) {
+  if (!(time_to_s > 0.5 * kForecastLeadS && time_to_s < 1.5 * kForecastLeadS)) return;
+  Forecast& f = forecast_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
+  const double at = t_s + time_to_s;
+  // A forecast of another event (more than half the lead away) replaces it; of the same
+  // event, the one nearest the lead is kept.
+  if (!std::isfinite(f.at_s) || std::abs(at - f.at_s) > 0.5 * kForecastLeadS ||
+      std::abs(time_to_s - kForecastLeadS) < std::abs(f.lead_s - kForecastLeadS)) {
+    f.at_s = at;
+    f.lead_s = time_to_s;
+  }
 }
 
 SensedTiming SensedEventTracker::timing(Leg leg) const {
   SensedTiming t;
   const auto l = static_cast<std::size_t>(leg);
   t.last_s = last_t_[l];
+  for (std::size_t k = 0; k < t.forecast_bias_s.size(); ++k) {
+    const ForecastErrors& e = forecast_err_[l][k];
+    if (e.n < kForecastMinErrors) continue;
+    t.forecast_bias_s[k] = e.mean;
+    t.forecast_sd_s[k] = std::sqrt(std::max(0.0, e.mean_sq - e.mean * e.mean));
+  }
   const int n = intervals_[l];
   if (n == 0) return t;
   const auto& ring = interval_[l];

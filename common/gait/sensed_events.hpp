@@ -40,8 +40,14 @@ struct SensedTiming {
   std::array<double, kEvents> last_s{kNoTime, kNoTime, kNoTime, kNoTime};  ///< last used stamp per kind
   double stride_s = kNoTime;      ///< mean of the last (up to 3) sensed IC-to-IC intervals
   double stride_std_s = kNoTime;  ///< their spread over the last (up to 5), floored
+  /// G13: mean and spread of (model forecast made ~kForecastLeadS ahead) - (sensed time), per
+  /// kind; NaN until kForecastMinErrors such errors are known.
+  std::array<double, kEvents> forecast_bias_s{kNoTime, kNoTime, kNoTime, kNoTime};
+  std::array<double, kEvents> forecast_sd_s{kNoTime, kNoTime, kNoTime, kNoTime};
   static constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
 };
+constexpr double kForecastLeadS = 0.2;  ///< G13: the lead at which forecasts are checked (Fig. 6's)
+constexpr int kForecastMinErrors = 3;
 
 /// Checks and timing adaptation of sensed events (docs/method.md G8, G9).
 struct SensedEventConfig {
@@ -70,8 +76,17 @@ class SensedEventTracker {
   EventVerdict screen(const EventObservation& ev, double newest_t_s, double v) const;
   /// Records a used event. `residual` is the leg's estimated phase at the event minus the model's
   /// s_ev, wrapped into [-0.5, 0.5): the leg's offset of that kind moves toward it (G9).
-  void accept(const EventObservation& ev, double residual);
+  /// `v` (Hz) is the current stride frequency: an IC-to-IC interval far from 1/v (a missed or
+  /// false IC in between) is not a stride duration (G11).
+  void accept(const EventObservation& ev, double residual, double v = 0.0);
   void count(EventVerdict v) { ++counts_[static_cast<int>(v)]; }
+  /// True once an event of this leg and kind has been used.
+  bool has_sensed(Leg leg, GaitEvent ev) const {
+    return offset_events_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)] > 0;
+  }
+  /// G13: the model forecasts the next event of this kind `time_to_s` after t_s; the one made
+  /// nearest kForecastLeadS ahead is kept and scored when the event is sensed.
+  void note_forecast(Leg leg, GaitEvent ev, double t_s, double time_to_s);
 
   double offset(Leg leg, GaitEvent ev) const;
   /// The sensor-only timing of a leg (G11).
@@ -100,6 +115,15 @@ class SensedEventTracker {
   std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1
   std::array<int, kLegs> intervals_{};
   std::array<std::uint64_t, kEventVerdicts> counts_{};
+  struct Forecast {
+    double at_s = std::numeric_limits<double>::quiet_NaN(), lead_s = 0.0;
+  };
+  struct ForecastErrors {
+    double mean = 0.0, mean_sq = 0.0;
+    int n = 0;
+  };
+  std::array<std::array<Forecast, kEvents>, kLegs> forecast_{};
+  std::array<std::array<ForecastErrors, kEvents>, kLegs> forecast_err_{};
 };
 
 }  // namespace gaitcast

@@ -83,7 +83,9 @@ TEST(EventSensorSim, StrictlyCausalWithTheRequestedKindsAndRates) {
     const SensedEvent& s = out[i];
     EXPECT_NE(s.mark.event, GaitEvent::FF);
     EXPECT_GE(s.arrival_s, s.mark.time_s);  // never before its own stamp
-    if (i > 0) EXPECT_GE(s.arrival_s, out[i - 1].arrival_s);
+    if (i > 0) {
+      EXPECT_GE(s.arrival_s, out[i - 1].arrival_s);
+    }
     // The matching recorded event: arrival is its time + delay (or the later stamp).
     const double k = std::round((s.mark.time_s - 0.1) / 0.5);
     const double t_true = 0.1 + 0.5 * k + (s.mark.event == GaitEvent::TO ? 0.62 : 0.0);
@@ -119,6 +121,38 @@ TEST(EventSensorSim, BadSettingsAreRefused) {
   cfg.delay_s = NAN;
   EXPECT_THROW(validate(cfg), std::invalid_argument);
   EXPECT_TRUE(simulate_event_sensor(regular_events(1.0, 5), 0.0, 10.0, EventSensorConfig{}, 0).empty());
+}
+
+}  // namespace
+}  // namespace gaitcast
+
+namespace gaitcast {
+namespace {
+
+/// G13: the model's forecast nearest the lead is scored when the event comes; three such errors
+/// give the subject's bias and spread. G11: an interval spanning a missed IC is no stride.
+TEST(SensedEvents, ForecastErrorsAndStrideIntervals) {
+  SensedEventTracker tr(SensedEventConfig{});
+  const double v = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    const double t_ic = 10.0 + k;  // 1 s strides
+    // Forecasts 0.3, 0.2 and 0.15 s ahead of an IC the model places 40 ms late (+-10 ms).
+    const double late = 0.040 + (k % 2 ? 0.010 : -0.010);
+    for (double lead : {0.3, 0.2, 0.15}) tr.note_forecast(Leg::Left, GaitEvent::IC, t_ic - lead, lead + late);
+    if (k == 2) {
+      EXPECT_TRUE(std::isnan(tr.timing(Leg::Left).forecast_bias_s[0]));  // two errors only
+    }
+    if (k == 4) continue;  // the sensor misses this IC
+    tr.accept({t_ic, Leg::Left, GaitEvent::IC}, 0.0, v);
+  }
+  const SensedTiming t = tr.timing(Leg::Left);
+  EXPECT_NEAR(t.forecast_bias_s[0], 0.040, 0.006);
+  EXPECT_NEAR(t.forecast_sd_s[0], 0.010, 0.004);
+  EXPECT_TRUE(std::isnan(t.forecast_bias_s[3]));  // no TO forecast was scored
+  EXPECT_NEAR(t.stride_s, 1.0, 1e-9);  // the 2 s interval across the missed IC is left out
+  EXPECT_TRUE(std::isnan(tr.timing(Leg::Right).stride_s));
+  tr.reset();
+  EXPECT_TRUE(std::isnan(tr.timing(Leg::Left).forecast_bias_s[0]));
 }
 
 }  // namespace
