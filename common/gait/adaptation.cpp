@@ -18,15 +18,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// with its own is taken for swapped columns.
 constexpr double kSwapMargin = 0.3;
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 /// The model in stride-vector space (eq. 3-7): weighted H (D x m) and b (D), D = 3d + 3,
 /// the joint rows evaluated from the Fourier series (eq. 12) at s_i = (i-1)/(d-1).
 struct StrideSpace {

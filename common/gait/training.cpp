@@ -26,6 +26,8 @@ double sample_at(const Eigen::VectorXd& time, const ChannelMatrix& x, int ch, do
   return (1.0 - a) * x(i, ch) + a * x(i + 1, ch);
 }
 
+}  // namespace
+
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -34,6 +36,8 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
+
+namespace {
 
 /// s_l - s_r observed at each right IC inside a left stride: (t_R - t_L) / T_L (mod 1).
 void phase_offsets(const Trial& trial, const std::vector<Stride>& strides, std::vector<double>& out) {

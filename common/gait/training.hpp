@@ -54,6 +54,9 @@ StrideMatrix build_stride_matrix(const Dataset& data, const TrainingConfig& cfg,
 
 /// Learns the model. Throws std::invalid_argument on bad config (naming the field) and
 /// std::runtime_error when the data cannot support it (e.g. fewer strides than modes + 2).
+/// The current time as ISO 8601 UTC ("2026-12-18T12:00:00Z"), for model provenance.
+std::string utc_now();
+
 GaitModel train_model(const Dataset& data, const TrainingConfig& cfg, TrainingReport* report = nullptr,
                       const ProgressFn& progress = {});
 

@@ -9,16 +9,12 @@
 
 #include "validation/lodo.hpp"
 #include "validation/report.hpp"
+#include "validation/report_format.hpp"
 
 namespace gaitcast::validation {
 
 namespace {
-std::string cell(const nlohmann::json& v, const char* fmt) {
-  if (!v.is_number()) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v.get<double>());
-  return buf;
-}
+std::string cell(const nlohmann::json& v, const char* fmt) { return format_number(v, fmt); }
 }  // namespace
 
 nlohmann::json lodo_json(const std::vector<LodoFold>& folds) {

@@ -10,6 +10,7 @@
 #include "validation/paper_reference.hpp"
 #include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
+#include "validation/report_format.hpp"
 
 namespace gaitcast::validation {
 
@@ -20,14 +21,7 @@ using nlohmann::json;
 const char* const kSignalSymbol[kSignals] = {"q", "q'", "q''", "q'''"};
 const char* const kHorizonLetter[kHorizons] = {"A (10 %)", "B (50 %)", "C (100 %)"};
 
-std::string num(const json& v, const char* fmt = "%.1f") {
-  if (!v.is_number()) return "–";
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
+std::string num(const json& v, const char* fmt = "%.1f") { return format_number(v, fmt); }
 
 std::string cell(const json& c) { return num(c["mean_pct"]) + " (" + num(c["std_pct"]) + ")"; }
 std::string paper_cell(const paper::Cell& c) {

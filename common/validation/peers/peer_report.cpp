@@ -1,6 +1,7 @@
 // The peers next to gaitcast: the same summaries as metrics.json's `events` and
 // `phase_rmse_pct`, plus IQR ratios on every scored event and on the events both scored.
 #include "validation/peers/peer_report.hpp"
+#include "validation/report_format.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -80,14 +81,7 @@ json peer_json(const ModelRun& peer, const ModelRun& gc, int rule) {
   return j;
 }
 
-std::string num(const json& v, const char* fmt = "%.1f") {
-  if (!v.is_number()) return "–";
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
+std::string num(const json& v, const char* fmt = "%.1f") { return format_number(v, fmt); }
 
 /// "median / IQR (n)" of one event block.
 std::string event_cell(const json& events, const char* ev) {
