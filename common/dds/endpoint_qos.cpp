@@ -36,6 +36,11 @@ KindQos kind_qos(StreamKind kind) {
     case StreamKind::kReply: return {RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 64, 16};
     // An operator tool started later still sees each service's latest status at once.
     case StreamKind::kStatus: return {RELIABLE_RELIABILITY_QOS, TRANSIENT_LOCAL_DURABILITY_QOS, 1, 1};
+    // Sensed gait events are sparse (at most 8 per stride) and each one corrects the phase:
+    // reliable. Volatile: a late-joining estimator must not replay old events (they would be
+    // judged Late anyway, G8). Keep-last per subject never blocks the sensor's driver; 8 cover
+    // a second of unacknowledged events, more than max_age_s (0.3 s) of any use.
+    case StreamKind::kEvent: return {RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 8, 16};
   }
   return {RELIABLE_RELIABILITY_QOS, VOLATILE_DURABILITY_QOS, 8, 8};
 }
@@ -70,6 +75,7 @@ const char* to_string(StreamKind kind) {
     case StreamKind::kRequest: return "request";
     case StreamKind::kReply: return "reply";
     case StreamKind::kStatus: return "status";
+    case StreamKind::kEvent: return "event";
   }
   return "?";
 }

@@ -23,9 +23,10 @@ enum class StreamKind {
   kRequest,   ///< horizon requests: reliable, volatile
   kReply,     ///< horizon replies: reliable, transient local (covers the match race)
   kStatus,    ///< service_status: reliable, transient local keep last 1 (late joiners see it)
+  kEvent,     ///< sensed_events: reliable, volatile, keep last 8 / 16 per subject
 };
 
-/// "sensor", "estimate", "request", "reply", "status".
+/// "sensor", "estimate", "request", "reply", "status", "event".
 const char* to_string(StreamKind kind);
 /// "gaitcast_<kind>_writer" / "gaitcast_<kind>_reader".
 std::string writer_profile_name(StreamKind kind);

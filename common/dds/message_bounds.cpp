@@ -21,6 +21,8 @@ static_assert(extent_of<decltype(std::declval<msg::LegEvents&>().events())>() ==
 static_assert(extent_of<decltype(std::declval<msg::GaitEvents&>().legs())>() == msg::LEG_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::GaitState&>().angle_rad())>() == msg::JOINT_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::HorizonReply&>().angle_valid())>() == msg::JOINT_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::GaitState&>().event_phase_offset())>() ==
+              msg::LEG_COUNT * msg::EVENT_COUNT);
 // The covariance bound is the upper triangle of the largest state, n = MAX_MODES + 3.
 static_assert(msg::MAX_COVARIANCE == (msg::MAX_MODES + 3) * (msg::MAX_MODES + 4) / 2);
 
@@ -55,6 +57,12 @@ const char* bounds_violation(const msg::GaitState& s) {
 
 const char* bounds_violation(const msg::GaitEvents& s) {
   if (!fits(s.subject_id(), kIdLength)) return "GaitEvents.subject_id";
+  return nullptr;
+}
+
+const char* bounds_violation(const msg::SensedGaitEvent& s) {
+  if (!fits(s.subject_id(), kIdLength)) return "SensedGaitEvent.subject_id";
+  if (!fits(s.source_id(), kIdLength)) return "SensedGaitEvent.source_id";
   return nullptr;
 }
 
@@ -93,6 +101,8 @@ const std::vector<CheckedBound>& checked_bounds() {
       {"GaitState", "x_star_std", msg::MAX_MODES},
       {"GaitState", "covariance", msg::MAX_COVARIANCE},
       {"GaitEvents", "subject_id", kIdLength},
+      {"SensedGaitEvent", "subject_id", kIdLength},
+      {"SensedGaitEvent", "source_id", kIdLength},
       {"HorizonRequest", "client_id", kIdLength},
       {"HorizonRequest", "subject_id", kIdLength},
       {"HorizonRequest", "horizons_s", msg::MAX_HORIZONS},

@@ -30,6 +30,7 @@ inline constexpr std::size_t kMaxIdLength = 32;
 const char* bounds_violation(const msg::JointState& sample);
 const char* bounds_violation(const msg::GaitState& sample);
 const char* bounds_violation(const msg::GaitEvents& sample);
+const char* bounds_violation(const msg::SensedGaitEvent& sample);
 const char* bounds_violation(const msg::HorizonRequest& sample);
 const char* bounds_violation(const msg::HorizonReply& sample);
 const char* bounds_violation(const msg::ServiceStatus& sample);

@@ -9,6 +9,7 @@
 namespace gaitcast::dds {
 
 inline constexpr const char* kJointStateTopic = "gaitcast/joint_state";
+inline constexpr const char* kSensedEventTopic = "gaitcast/sensed_events";
 inline constexpr const char* kGaitStateTopic = "gaitcast/gait_state";
 inline constexpr const char* kGaitEventsTopic = "gaitcast/gait_events";
 inline constexpr const char* kHorizonRequestTopic = "gaitcast/horizon/request";

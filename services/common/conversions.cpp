@@ -33,6 +33,7 @@ constexpr double kMaxLatent = 1e3;        // latent variables are in prior stand
 constexpr double kMaxCovariance = 1e6;    // |P_ij|; the prior of a latent is 1
 constexpr double kMaxPhase = 1e9;         // s_l grows by v per second: ~30 years of walking
 constexpr double kMaxVarianceScale = 1e6;
+constexpr double kMaxEventOffset = 0.5;   // cycles; G9 bounds them by timing_max_cycles <= 0.3
 }  // namespace
 
 std::uint8_t to_mask(const std::array<bool, 6>& flags) {
@@ -159,6 +160,11 @@ void to_msg(const GaitEstimate& est, const Vector6& angle_rad, std::uint8_t angl
   out.reinitialized(est.reinitialized);
   out.after_gap(est.after_gap);
   out.bridging_gap(meta.bridging_gap);
+  out.sensed_events_used(est.sensed_events_used);
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int e = 0; e < kEvents; ++e)
+      out.event_phase_offset()[static_cast<std::size_t>(leg * kEvents + e)] =
+          est.event_phase_offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
 }
 
 std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate& est,
@@ -172,7 +178,7 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
   }
   if (!finite(m.v_hz()) || !finite(m.s_l()) || !finite(m.s_r()) || !finite(m.phase_offset()) ||
       !all_finite(m.x_star()) || !all_finite(m.covariance()) || !all_finite(m.angle_rad()) ||
-      !finite(m.variance_scale())) {
+      !finite(m.variance_scale()) || !all_finite(m.event_phase_offset())) {
     return Reason::kNonFinite;
   }
   if (static_cast<std::uint32_t>(m.mode()) > static_cast<std::uint32_t>(msg::ESTIMATOR_TRACKING)) {
@@ -182,7 +188,8 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
   if (!(m.v_hz() >= kMinStrideHz && m.v_hz() <= kMaxStrideHz) || !(std::fabs(m.s_l()) <= kMaxPhase) ||
       !(std::fabs(m.phase_offset()) <= kMaxPhase) || !all_within(m.x_star(), kMaxLatent) ||
       !all_within(m.covariance(), kMaxCovariance) ||
-      !(m.variance_scale() >= 0.0 && m.variance_scale() <= kMaxVarianceScale)) {
+      !(m.variance_scale() >= 0.0 && m.variance_scale() <= kMaxVarianceScale) ||
+      !all_within(m.event_phase_offset(), kMaxEventOffset)) {
     return Reason::kImplausible;
   }
   est.x.resize(n);
@@ -211,9 +218,42 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
   est.reinitialized = m.reinitialized();
   est.diverged = m.diverged();
   est.after_gap = m.after_gap();
+  // G9: the predictor adds the subject's event timing; without it the prediction service's
+  // event times would differ from the estimator's.
+  est.sensed_events_used = m.sensed_events_used();
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (int e = 0; e < kEvents; ++e)
+      est.event_phase_offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)] =
+          m.event_phase_offset()[static_cast<std::size_t>(leg * kEvents + e)];
   angle_valid = to_mask(m.angle_valid());
   for (int c = 0; c < kChannels; ++c) angle_rad(c) = m.angle_rad()[static_cast<std::size_t>(c)];
   return std::nullopt;
+}
+
+std::optional<Reason> from_msg(const msg::SensedGaitEvent& m, std::int64_t origin_ns, EventObservation& out) {
+  if (m.subject_id().size() == 0) return Reason::kBadId;
+  const auto leg = static_cast<std::uint32_t>(m.leg());
+  const auto event = static_cast<std::uint32_t>(m.event());
+  if (leg > static_cast<std::uint32_t>(msg::SENSED_LEG_RIGHT) || event > static_cast<std::uint32_t>(msg::SENSED_EVENT_TO)) {
+    return Reason::kEventMalformed;
+  }
+  std::int64_t since_origin_ns = 0;
+  if (__builtin_sub_overflow(m.stamp_ns(), origin_ns, &since_origin_ns)) return Reason::kEventClockMismatch;
+  out.t_s = static_cast<double>(since_origin_ns) * 1e-9;
+  out.leg = static_cast<Leg>(leg);          // same order: left, right
+  out.event = static_cast<GaitEvent>(event);  // same order: IC, FF, HO, TO
+  out.confidence = m.confidence();
+  return std::nullopt;
+}
+
+void to_msg(const std::string& subject_id, const std::string& source_id, std::int64_t stamp_ns, Leg leg,
+            GaitEvent event, double confidence, msg::SensedGaitEvent& out) {
+  out.subject_id(subject_id);
+  out.source_id(source_id);
+  out.stamp_ns(stamp_ns);
+  out.leg(leg == Leg::Left ? msg::SENSED_LEG_LEFT : msg::SENSED_LEG_RIGHT);
+  out.event(static_cast<msg::SensedEventKind>(static_cast<std::uint32_t>(event)));
+  out.confidence(confidence);
 }
 
 bool usable(const msg::GaitState& m) { return m.locked() || m.bridging_gap(); }

@@ -9,12 +9,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <gaitcast.h>
 
 #include "common/reject_reason.hpp"
 #include "gait/gait_estimate.hpp"
 #include "gait/predictor.hpp"
+#include "gait/sensed_events.hpp"
 
 namespace gaitcast::svc {
 
@@ -57,6 +59,15 @@ void to_msg(const GaitEstimate& est, const Vector6& angle_rad, std::uint8_t angl
 /// unknown enum values. est.t_s is set to 0: the state's own time (callers keep stamp_ns).
 std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate& est,
                                Vector6& angle_rad, std::uint8_t& angle_valid);
+
+/// A sensed gait event in core types: t_s = (stamp_ns - origin_ns) s, on the subject's joint
+/// clock. Refuses an empty subject id (kBadId) and leg/event values outside the IDL enums
+/// (kEventMalformed); NaN/Inf or out-of-range confidence is left to the estimator's screening
+/// (G8), which counts it under its own verdict.
+std::optional<Reason> from_msg(const msg::SensedGaitEvent& m, std::int64_t origin_ns, EventObservation& out);
+/// A sensor's report for `subject_id` (the caller has checked the id's length).
+void to_msg(const std::string& subject_id, const std::string& source_id, std::int64_t stamp_ns, Leg leg,
+            GaitEvent event, double confidence, msg::SensedGaitEvent& out);
 
 /// True when the state may be used for predictions (tracking, or bridging a gap).
 bool usable(const msg::GaitState& m);

@@ -8,6 +8,9 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <optional>
+
+#include "gait/sensed_events.hpp"
 
 namespace gaitcast::svc {
 
@@ -30,10 +33,25 @@ enum class Reason : std::uint8_t {
   /// another channel moved (a stuck encoder): counted once per episode; the sample is used
   /// without that channel (velocity and angle masked) until its angle changes again.
   kFrozenChannel,
+  // Sensed gait events (gaitcast/sensed_events), refused before the subject's estimator sees them:
+  kEventMalformed,       ///< undeserializable, or a leg/event value outside the IDL enums
+  kEventUnknownSubject,  ///< no JointState seen from that subject (or forgotten): no clock to place it on
+  kEventClockMismatch,   ///< stamp further than sensed_events.clock_window_s from the subject's newest JointState (G30)
+  // ... and the estimator's verdicts other than accepted (core EventVerdict, G8), "event_<verdict>":
+  kEventNotTracking,
+  kEventUnsupported,
+  kEventNonFinite,
+  kEventLate,
+  kEventDuplicate,
+  kEventOutOfOrder,
+  kEventImplausible,
+  kEventInconsistent,
   kCount
 };
 
 const char* to_string(Reason reason);
+/// The Reason counting a sensed event's verdict; nullopt for Accepted (counted as used).
+std::optional<Reason> event_reason(EventVerdict verdict);
 
 class ReasonCounters {
  public:

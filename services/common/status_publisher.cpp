@@ -5,6 +5,9 @@
 
 namespace gaitcast::svc {
 
+// Every reason fits one status sample, so no non-zero count is ever left out.
+static_assert(static_cast<std::size_t>(Reason::kCount) <= msg::MAX_REASONS, "raise MAX_REASONS in gaitcast.idl");
+
 StatusPublisher::StatusPublisher(const dds::ParticipantPtr& participant, std::string service,
                                  std::string instance)
     : topic_(participant, dds::kServiceStatusTopic),

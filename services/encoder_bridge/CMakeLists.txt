@@ -4,6 +4,7 @@ add_library(gaitcast_bridge STATIC
   replay_source.cpp
   synthetic_source.cpp
   joint_pipeline.cpp
+  simulated_foot_sensor.cpp
   bridge_config.cpp
   bridge_app.cpp
 )

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/clock.hpp"
+#include "common/conversions.hpp"
 #include "dds/topic_names.hpp"
 
 namespace gaitcast::bridge {
@@ -18,6 +19,18 @@ BridgeApp::BridgeApp(const BridgeConfig& config, svc::ServiceContext& ctx)
   participant_ = dds::Participant::create(svc::participant_config(config_.common, "gaitcast-encoder-bridge"));
   topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
   writer_ = std::make_unique<dds::Writer<msg::JointStatePubSubType>>(*topic_, dds::StreamKind::kSensor);
+  bool any_events = false;
+  for (const auto& p : pipelines_) {
+    if (!p->event_source()) continue;
+    any_events = true;
+    ctx_.log->info("subject {}: {} (source id {})", p->info().subject_id, p->event_source()->description(),
+                   p->event_source()->source_id());
+  }
+  if (any_events) {
+    event_topic_ = std::make_unique<dds::Topic<msg::SensedGaitEventPubSubType>>(participant_, dds::kSensedEventTopic);
+    event_writer_ = std::make_unique<dds::Writer<msg::SensedGaitEventPubSubType>>(*event_topic_, dds::StreamKind::kEvent);
+    ctx_.log->info("publishing sensed gait events on '{}' ({})", dds::kSensedEventTopic, event_writer_->qos_source());
+  }
   status_ = std::make_unique<svc::StatusPublisher>(participant_, "encoder-bridge", config_.common.instance);
   ctx_.log->info("publishing {} subject(s) at {} Hz on '{}' ({}), domain {}", pipelines_.size(), config_.rate_hz,
                  dds::kJointStateTopic, writer_->qos_source(), config_.common.domain_id);
@@ -28,11 +41,32 @@ void BridgeApp::publish_status(std::size_t active) {
   r.health = write_failures_ > 0 || dropped_ > 0 ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
   r.detail = std::to_string(active) + " subject(s) at " + std::to_string(static_cast<int>(config_.rate_hz)) + " Hz";
   if (dropped_ > 0) r.detail += "; " + std::to_string(dropped_) + " samples late (skipped)";
+  if (event_writer_) r.detail += "; " + std::to_string(events_published_) + " sensed events";
+  if (event_write_failures_ > 0) {
+    r.health = msg::HEALTH_DEGRADED;
+    r.detail += "; " + std::to_string(event_write_failures_) + " sensed events not written";
+  }
   r.subjects = static_cast<std::uint32_t>(active);
   r.dropped = dropped_;
   r.published = published_;
   r.latency = latency_.take();
   status_->publish(r, reasons_);
+}
+
+void BridgeApp::publish_events(std::size_t i, std::uint64_t tick, std::int64_t tick_mono_ns) {
+  EventSource* source = pipelines_[i]->event_source();
+  if (!source) return;
+  reports_.clear();
+  source->poll(tick, tick_mono_ns, reports_);
+  for (const EventReport& r : reports_) {
+    svc::to_msg(pipelines_[i]->info().subject_id, source->source_id(), r.stamp_ns, r.leg, r.event, r.confidence,
+                event_sample_);
+    if (event_writer_->write(event_sample_) == dds::WriteStatus::kOk) {
+      ++events_published_;
+    } else {
+      ++event_write_failures_;
+    }
+  }
 }
 
 int BridgeApp::run() {
@@ -72,17 +106,20 @@ int BridgeApp::run() {
           ctx_.log->info("subject {}: source ended", pipelines_[i]->info().subject_id);
           continue;
         }
-        if (produced != JointPipeline::Produced::kSample) continue;
-        if (late) {
-          ++dropped_;
-          continue;
+        if (produced == JointPipeline::Produced::kSample) {
+          if (late) {
+            ++dropped_;
+          } else {
+            sample.publish_mono_ns(svc::mono_ns());
+            if (writer_->write(sample) == dds::WriteStatus::kOk) {
+              ++published_;
+            } else {
+              ++write_failures_;
+            }
+          }
         }
-        sample.publish_mono_ns(svc::mono_ns());
-        if (writer_->write(sample) == dds::WriteStatus::kOk) {
-          ++published_;
-        } else {
-          ++write_failures_;
-        }
+        // Events are sparse and reliable: sent even on a late tick, stamped when they happened.
+        publish_events(i, tick, due);
       }
       const std::int64_t now = svc::mono_ns();
       if (!late) latency_.add(now - due);
@@ -96,6 +133,9 @@ int BridgeApp::run() {
   watchdog_.stop_monitor();
   publish_status(active);
   ctx_.log->info("published {} samples ({} late, {} write failures)", published_, dropped_, write_failures_);
+  if (event_writer_) {
+    ctx_.log->info("published {} sensed events ({} write failures)", events_published_, event_write_failures_);
+  }
   return 0;
 }
 

@@ -30,6 +30,8 @@ class BridgeApp {
 
  private:
   void publish_status(std::size_t active);
+  /// Writes the reports subject i's event source has for this tick (after its joint sample).
+  void publish_events(std::size_t i, std::uint64_t tick, std::int64_t tick_mono_ns);
 
   const BridgeConfig& config_;
   svc::ServiceContext& ctx_;
@@ -38,11 +40,17 @@ class BridgeApp {
   dds::ParticipantPtr participant_;
   std::unique_ptr<dds::Topic<msg::JointStatePubSubType>> topic_;
   std::unique_ptr<dds::Writer<msg::JointStatePubSubType>> writer_;
+  // gaitcast/sensed_events, only when some subject has an event source.
+  std::unique_ptr<dds::Topic<msg::SensedGaitEventPubSubType>> event_topic_;
+  std::unique_ptr<dds::Writer<msg::SensedGaitEventPubSubType>> event_writer_;
+  std::vector<EventReport> reports_;  // reused every tick
+  msg::SensedGaitEvent event_sample_;
   std::unique_ptr<svc::StatusPublisher> status_;
   svc::ReasonCounters reasons_;  // the bridge rejects nothing; kept for the status format
   svc::LatencyStats latency_;
   svc::StallWatchdog watchdog_;  // slot 0: the publishing loop
   std::uint64_t published_ = 0, dropped_ = 0, write_failures_ = 0;
+  std::uint64_t events_published_ = 0, event_write_failures_ = 0;
 };
 
 }  // namespace gaitcast::bridge

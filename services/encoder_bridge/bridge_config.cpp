@@ -7,6 +7,7 @@
 #include "data/trial_io.hpp"
 #include "dds/message_bounds.hpp"
 #include "encoder_bridge/replay_source.hpp"
+#include "encoder_bridge/simulated_foot_sensor.hpp"
 #include "encoder_bridge/synthetic_source.hpp"
 
 namespace gaitcast::bridge {
@@ -46,6 +47,45 @@ void add_keys(svc::ConfigSchema& s, BridgeConfig& c) {
   velocity.choices = {"differentiate", "exact"};
   s.add_string("synthetic.velocity", &c.synthetic_velocity, velocity,
                "differentiate: angles only, like an encoder; exact: also the noise-free velocities");
+  svc::StringRule events;
+  events.choices = {"none", "simulated"};
+  s.add_string("events.source", &c.events_source, events,
+               "Foot sensor per subject on gaitcast/sensed_events: none, or simulated from the source's recorded events");
+  svc::StringRule kinds;
+  kinds.allow_empty = false;
+  s.add_string("events.kinds", &c.events_kinds, kinds, "Event kinds the simulated sensor reports, e.g. IC or IC,TO");
+  s.add_double("events.delay_s", &c.events_delay_s, 0.0, 1.0, "s", "Simulated sensor: report latency after the event");
+  s.add_double("events.jitter_s", &c.events_jitter_s, 0.0, 1.0, "s", "Simulated sensor: std of the stamp error (truncated at 3 sigma)");
+  s.add_double("events.miss", &c.events_miss, 0.0, 0.99, "", "Simulated sensor: probability that an event is not reported");
+  s.add_double("events.false_rate_hz", &c.events_false_rate_hz, 0.0, 10.0, "Hz", "Simulated sensor: false reports per second and leg");
+  s.add_double("events.confidence", &c.events_confidence, 1e-3, 1.0, "", "Simulated sensor: confidence of every report");
+  s.add_uint64("events.seed", &c.events_seed, "Simulated sensor: random seed");
+  svc::StringRule source_id;
+  source_id.max_length = dds::kMaxIdLength;
+  source_id.allow_empty = false;
+  source_id.id_chars = true;
+  s.add_string("events.source_id", &c.events_source_id, source_id, "SensedGaitEvent.source_id of the simulated sensor");
+}
+
+EventSensorConfig event_sensor_config(const BridgeConfig& c) {
+  EventSensorConfig es;
+  if (c.events_source == "none") return es;
+  try {
+    es.events = parse_event_kinds(c.events_kinds);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("config key 'events.kinds' = \"" + c.events_kinds + "\": " + e.what());
+  }
+  es.delay_s = c.events_delay_s;
+  es.jitter_s = c.events_jitter_s;
+  es.miss = c.events_miss;
+  es.false_rate_hz = c.events_false_rate_hz;
+  es.seed = c.events_seed;
+  try {
+    validate(es);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("config keys 'events.*': ") + e.what());
+  }
+  return es;
 }
 
 void validate(const BridgeConfig& c) {
@@ -63,6 +103,7 @@ void validate(const BridgeConfig& c) {
   if (c.synthetic_prefix.find('_') != std::string::npos) {
     throw ConfigError("config key 'synthetic.prefix' = \"" + c.synthetic_prefix + "\" must not contain '_'");
   }
+  (void)event_sensor_config(c);  // kinds and ranges refused here, naming the key
   const double native = c.rate_hz / c.speed;
   if (c.synthetic_subjects > 0 && (native < 10.0 || native > 10000.0)) {
     throw ConfigError("config keys 'bridge.rate_hz' / 'bridge.speed' give a synthetic sample rate of " +
@@ -115,6 +156,18 @@ std::vector<std::unique_ptr<JointPipeline>> make_pipelines(const BridgeConfig& c
     out.push_back(std::make_unique<JointPipeline>(
         std::make_unique<SyntheticSource>(subject, synth, c.synthetic_velocity == "exact", c.loop), c.rate_hz,
         c.cutoff_hz));
+  }
+  const EventSensorConfig sensor = event_sensor_config(c);
+  if (sensor.enabled()) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const RecordedEvents* recorded = out[i]->source().recorded_events();
+      if (!recorded || recorded->marks.empty()) {
+        throw ConfigError("config key 'events.source' = \"simulated\": subject '" + out[i]->info().subject_id +
+                          "' has no recorded events (replay needs the trial's _events.csv)");
+      }
+      out[i]->set_event_source(std::make_unique<SimulatedFootSensor>(*recorded, sensor, c.speed, c.events_confidence,
+                                                                      static_cast<std::uint64_t>(i), c.events_source_id));
+    }
   }
   return out;
 }

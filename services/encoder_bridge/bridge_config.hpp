@@ -9,6 +9,7 @@
 
 #include "common/config_schema.hpp"
 #include "common/service_config.hpp"
+#include "data/event_sensor_sim.hpp"
 #include "encoder_bridge/joint_pipeline.hpp"
 
 namespace gaitcast::bridge {
@@ -37,6 +38,18 @@ struct BridgeConfig {
   double synthetic_walk_s = 120.0;       ///< generated walk length before looping, s
   double synthetic_noise_deg = 0.2;      ///< angle sensor noise std, deg
   std::string synthetic_velocity = "differentiate";  ///< or "exact"
+
+  /// Foot sensor of every subject: "none", or "simulated" (its source's recorded events
+  /// through simulate_event_sensor, as `gaitcast validate --event-sensor`).
+  std::string events_source = "none";
+  std::string events_kinds = "IC,TO";  ///< kinds reported, e.g. "IC" or "IC,TO"
+  double events_delay_s = 0.0;         ///< report latency after the event, s
+  double events_jitter_s = 0.0;        ///< std of the stamp error, s
+  double events_miss = 0.0;            ///< probability that an event is not reported
+  double events_false_rate_hz = 0.0;   ///< false reports per second and leg
+  double events_confidence = 1.0;      ///< SensedGaitEvent.confidence of every report
+  std::uint64_t events_seed = 1;
+  std::string events_source_id = "sim-foot-sensor";
 };
 
 void add_keys(svc::ConfigSchema& schema, BridgeConfig& config);
@@ -45,8 +58,11 @@ void validate(const BridgeConfig& config);
 
 /// The synthetic subjects' ids in order (prefix + 2 or 3 digits).
 std::vector<std::string> synthetic_ids(const BridgeConfig& config);
-/// One pipeline per subject, replay files first. Throws svc::ConfigError for unreadable
-/// files, duplicate or over-long ids.
+/// The foot-sensor simulation the events.* keys describe (disabled for events.source "none").
+EventSensorConfig event_sensor_config(const BridgeConfig& config);
+/// One pipeline per subject, replay files first, each with its simulated foot sensor when
+/// events.source is "simulated". Throws svc::ConfigError for unreadable files, duplicate or
+/// over-long ids, or a source without recorded events.
 std::vector<std::unique_ptr<JointPipeline>> make_pipelines(const BridgeConfig& config);
 
 }  // namespace gaitcast::bridge

@@ -21,6 +21,7 @@
 #include <gaitcast.h>
 
 #include "data/causal_differentiator.hpp"
+#include "encoder_bridge/event_source.hpp"
 #include "encoder_bridge/joint_source.hpp"
 
 namespace gaitcast::bridge {
@@ -31,6 +32,10 @@ class JointPipeline {
   JointPipeline(std::unique_ptr<JointSource> source, double rate_hz, double cutoff_hz);
 
   const SourceInfo& info() const { return source_->info(); }
+  const JointSource& source() const { return *source_; }
+  /// The subject's foot sensor (published on gaitcast/sensed_events); nullptr = none.
+  void set_event_source(std::unique_ptr<EventSource> events) { events_ = std::move(events); }
+  EventSource* event_source() const { return events_.get(); }
   /// Filter group delay, s (0 for velocity sources); stamp_ns = tick time - delay.
   double delay_s() const { return delay_s_; }
   std::int64_t delay_ns() const { return delay_ns_; }
@@ -48,6 +53,7 @@ class JointPipeline {
 
  private:
   std::unique_ptr<JointSource> source_;
+  std::unique_ptr<EventSource> events_;
   double rate_hz_;
   double delay_s_ = 0.0;
   std::int64_t delay_ns_ = 0;

@@ -14,6 +14,9 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "data/trial.hpp"
 
 namespace gaitcast::bridge {
 
@@ -33,10 +36,20 @@ struct SourceInfo {
   bool has_velocity = false;
 };
 
+/// A recording's gait events on the source's own time axis, for a simulated foot sensor.
+struct RecordedEvents {
+  std::vector<EventMark> marks;  ///< time_s: source seconds since tick 0 (at speed 1)
+  double step_s = 0.0;           ///< source seconds per tick (speed / bridge rate)
+  double loop_period_s = 0.0;    ///< the source repeats after this long; 0 = it does not loop
+};
+
 class JointSource {
  public:
   virtual ~JointSource() = default;
   virtual const SourceInfo& info() const = 0;
+  /// The events recorded with these joint readings (replayed trials, synthetic walks);
+  /// nullptr for a source without them (hardware: a foot sensor is its own EventSource).
+  virtual const RecordedEvents* recorded_events() const { return nullptr; }
   /// The reading of tick `tick` of a stream sampled at the bridge's rate. Returns false once
   /// the source has no more data (end of a non-looping file); not called again after that.
   virtual bool read(std::uint64_t tick, RawReading& out) = 0;

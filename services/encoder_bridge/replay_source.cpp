@@ -20,6 +20,12 @@ ReplaySource::ReplaySource(Trial trial, std::string subject_id, double rate_hz, 
   char text[64];
   std::snprintf(text, sizeof text, " (%.4g Hz) x%.4g%s", trial_.rate_hz, speed, loop ? " loop" : "");
   info_.description = "replay " + trial_.path + text;
+  events_.step_s = step_s_;
+  events_.loop_period_s = loop ? period_s_ : 0.0;
+  for (EventMark m : trial_.events) {
+    m.time_s -= trial_.time_s(0);  // read() maps tick 0 to the first sample
+    if (m.time_s >= 0.0 && (!loop || m.time_s < period_s_)) events_.marks.push_back(m);
+  }
 }
 
 double ReplaySource::angle_at(Eigen::Index i, int channel) const {

@@ -22,6 +22,7 @@ class ReplaySource final : public JointSource {
   ReplaySource(Trial trial, std::string subject_id, double rate_hz, double speed, bool loop);
   const SourceInfo& info() const override { return info_; }
   bool read(std::uint64_t tick, RawReading& out) override;
+  const RecordedEvents* recorded_events() const override { return &events_; }
 
  private:
   double angle_at(Eigen::Index i, int channel) const;
@@ -30,6 +31,7 @@ class ReplaySource final : public JointSource {
   double step_s_;   ///< trial time per tick = speed / rate
   double period_s_; ///< loop period = samples * dt
   bool loop_;
+  RecordedEvents events_;  // the trial's _events.csv, from its first sample
 };
 
 }  // namespace gaitcast::bridge

@@ -40,6 +40,14 @@ SyntheticSource::SyntheticSource(const SynthSubject& subject, const SynthConfig&
       if (velocity_.rows() > 0) velocity_.conservativeResize(cut, Eigen::NoChange);
     }
   }
+  // One row per tick (the walk is generated at the bridge rate / speed).
+  events_.step_s = 1.0 / config.rate_hz;
+  const double t0 = st.trial.samples() > 0 ? st.trial.time_s(0) : 0.0;
+  if (loop) events_.loop_period_s = static_cast<double>(angles_.rows()) * events_.step_s;
+  for (EventMark m : st.trial.events) {
+    m.time_s -= t0;
+    if (m.time_s >= 0.0 && (!loop || m.time_s < events_.loop_period_s)) events_.marks.push_back(m);
+  }
   info_.subject_id = subject.subject_id;
   info_.has_velocity = exact_velocity;
   char text[96];

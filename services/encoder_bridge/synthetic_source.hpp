@@ -24,12 +24,14 @@ class SyntheticSource final : public JointSource {
   SyntheticSource(const SynthSubject& subject, const SynthConfig& config, bool exact_velocity, bool loop);
   const SourceInfo& info() const override { return info_; }
   bool read(std::uint64_t tick, RawReading& out) override;
+  const RecordedEvents* recorded_events() const override { return &events_; }
 
  private:
   SourceInfo info_;
   ChannelMatrix angles_;    // NaN inside dropouts
   ChannelMatrix velocity_;  // only when exact (else empty)
   bool loop_;
+  RecordedEvents events_;  // the walk's exact events (from its true phase), up to the loop cut
 };
 
 }  // namespace gaitcast::bridge

@@ -1,6 +1,7 @@
 add_library(gaitcast_estimator_service STATIC
   estimator_service_config.cpp
   subject_slot.cpp
+  subject_slot_events.cpp
   worker_pool.cpp
   estimator_app.cpp
 )

@@ -31,6 +31,8 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   shared_.gap_after_ns = static_cast<std::int64_t>(config_.gap_after_s * 1e9);
   shared_.frozen_after_ns = static_cast<std::int64_t>(config_.frozen_after_s * 1e9);
   shared_.inbox_depth = static_cast<std::size_t>(config_.inbox_depth);
+  shared_.event_inbox_depth = static_cast<std::size_t>(config_.event_inbox_depth);
+  shared_.event_clock_window_ns = static_cast<std::int64_t>(config_.event_clock_window_s * 1e9);
   ctx_.log->info("model {} ({}): m = {}, K = {}", config_.model, model_.id, model_.model->modes(),
                  model_.model->harmonics());
 
@@ -56,12 +58,26 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
                                            filter, {});
     joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(filtered, dds::StreamKind::kSensor, callback);
   }
+  // Sensed gait events: the same shard filter (subject_id is the first member of both types).
+  event_topic_ = std::make_unique<dds::Topic<msg::SensedGaitEventPubSubType>>(participant_, dds::kSensedEventTopic);
+  auto event_callback = [this](msg::SensedGaitEvent&& s, const dds::fdds::SampleInfo&) { on_event(std::move(s)); };
+  if (filter.empty()) {
+    event_reader_ = std::make_unique<dds::Reader<msg::SensedGaitEventPubSubType>>(*event_topic_, dds::StreamKind::kEvent,
+                                                                                   event_callback);
+  } else {
+    auto filtered = event_topic_->filtered(std::string(dds::kSensedEventTopic) + "/shard/" + config_.common.instance,
+                                           filter, {});
+    event_reader_ = std::make_unique<dds::Reader<msg::SensedGaitEventPubSubType>>(filtered, dds::StreamKind::kEvent,
+                                                                                   event_callback);
+  }
   const int instances = joint_reader_->get().get_qos().resource_limits().max_instances;
   if (instances > 0 && instances < config_.max_subjects) {
     ctx_.log->warn("the joint_state reader QoS ({}) holds at most {} instances: subjects beyond that are "
                    "rejected (resource_limit); raise max_instances in the profile or lower estimator.max_subjects",
                    joint_reader_->qos_source(), instances);
   }
+  ctx_.log->info("sensed events on '{}' ({}); outside {} s of a subject's joint stamps: clock mismatch",
+                 dds::kSensedEventTopic, event_reader_->qos_source(), config_.event_clock_window_s);
   ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject; shard: {}; domain {}", workers,
                  config_.max_subjects, config_.rate_hz, filter.empty() ? "all subjects" : filter,
                  config_.common.domain_id);
@@ -70,6 +86,7 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
 EstimatorApp::~EstimatorApp() {
   watchdog_.stop_monitor();  // the shutdown has its own watchdog (service_main)
   joint_reader_.reset();     // no more samples, then let the workers finish what is queued
+  event_reader_.reset();
   pool_.reset();
 }
 
@@ -106,6 +123,49 @@ void EstimatorApp::on_sample(msg::JointState&& sample) {
   if (slot->post(sample, receipt)) pool_->schedule(std::move(slot));
 }
 
+void EstimatorApp::on_event(msg::SensedGaitEvent&& sample) {
+  const std::string_view id(sample.subject_id().c_str(), sample.subject_id().size());
+  if (id.empty()) return shared_.reasons.add(svc::Reason::kBadId);
+  std::shared_ptr<SubjectSlot> slot;
+  {
+    std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
+    auto it = subjects_.find(id);
+    if (it != subjects_.end()) slot = it->second;
+  }
+  // Events never create a subject: without its joint stream there is no clock to put them on.
+  if (!slot) {
+    shared_.reasons.add(svc::Reason::kEventUnknownSubject);
+    limit_log_.warn(*ctx_.log, "sensed event for unknown subject '{}' (no joint_state from it) refused", id);
+    return;
+  }
+  if (slot->post_event(sample)) pool_->schedule(std::move(slot));
+}
+
+void EstimatorApp::account_events() {
+  const dds::ReaderCounters ec = event_reader_->counters();
+  const std::uint64_t malformed = ec.callback_errors + ec.out_of_bounds + ec.rejected + event_topic_->deserialize_failures();
+  shared_.reasons.add(svc::Reason::kEventMalformed, malformed - event_reader_malformed_);
+  event_reader_malformed_ = malformed;
+  std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
+  for (const auto& [id, slot] : subjects_) {
+    const SubjectSlot::EventCounts now = slot->event_counts();
+    SubjectSlot::EventCounts& logged = slot->logged_event_counts();
+    // Only when something other than acceptance happened: one line per stride otherwise.
+    SubjectSlot::EventCounts now_refused = now, logged_refused = logged;
+    now_refused.verdict[0] = logged_refused.verdict[0] = 0;
+    if (now_refused == logged_refused) continue;
+    std::string text;
+    for (int v = 0; v < kEventVerdicts; ++v) {
+      const std::uint64_t n = now.verdict[static_cast<std::size_t>(v)];
+      if (n > 0) text += std::string(text.empty() ? "" : ", ") + to_string(static_cast<EventVerdict>(v)) + " " + std::to_string(n);
+    }
+    if (now.clock_mismatch > 0) text += ", clock_mismatch " + std::to_string(now.clock_mismatch);
+    if (now.malformed > 0) text += ", malformed " + std::to_string(now.malformed);
+    ctx_.log->info("subject {}: sensed events {}", id, text);
+    logged = now;
+  }
+}
+
 void EstimatorApp::housekeeping(std::int64_t now_ns) {
   const auto timeout_ns = static_cast<std::int64_t>(config_.subject_timeout_s * 1e9);
   std::vector<std::string> expired;
@@ -130,6 +190,7 @@ void EstimatorApp::housekeeping(std::int64_t now_ns) {
 }
 
 void EstimatorApp::publish_status() {
+  account_events();
   const dds::ReaderCounters rc = joint_reader_->counters();
   shared_.reasons.add(svc::Reason::kOutOfBounds, rc.out_of_bounds - reader_out_of_bounds_);
   const std::uint64_t malformed = rc.callback_errors + joint_topic_->deserialize_failures();
@@ -166,6 +227,7 @@ void EstimatorApp::publish_status() {
   if (const auto jumps = shared_.half_cycle_jumps.load()) {
     r.detail += ", " + std::to_string(jumps) + " half-cycle phase jumps (legs swapped?)";
   }
+  if (const auto used = shared_.events_used.load()) r.detail += ", " + std::to_string(used) + " sensed events used";
   if (r.latency.p99_ns > shared_.period_ns) r.detail += "; p99 step latency above the period";
   status_->publish(r, shared_.reasons);
 }

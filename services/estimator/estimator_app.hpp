@@ -38,6 +38,11 @@ class EstimatorApp {
 
  private:
   void on_sample(msg::JointState&& sample);
+  /// DDS listener thread: a sensed event to its subject's slot (never creates one).
+  void on_event(msg::SensedGaitEvent&& sample);
+  /// The sensed-event reader's refusals into the reasons; a log line per subject whose
+  /// event outcomes changed since the last one (status thread).
+  void account_events();
   std::shared_ptr<SubjectSlot> find_or_create(std::string_view id);
   void housekeeping(std::int64_t now_ns);
   void publish_status();
@@ -58,10 +63,13 @@ class EstimatorApp {
   std::unique_ptr<dds::Writer<msg::GaitStatePubSubType>> state_writer_;
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<dds::Topic<msg::JointStatePubSubType>> joint_topic_;
+  std::unique_ptr<dds::Topic<msg::SensedGaitEventPubSubType>> event_topic_;
+  std::unique_ptr<dds::Reader<msg::SensedGaitEventPubSubType>> event_reader_;
   std::unique_ptr<dds::Reader<msg::JointStatePubSubType>> joint_reader_;  // last: first deleted
   runtime::RateLimitedLog limit_log_, error_log_;
   std::uint64_t reader_out_of_bounds_ = 0, reader_malformed_ = 0, reader_rejected_ = 0;  // already added to reasons
   std::uint64_t internal_errors_seen_ = 0;
+  std::uint64_t event_reader_malformed_ = 0;  // already added to reasons
 };
 
 }  // namespace gaitcast::estimator

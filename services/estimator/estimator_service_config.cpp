@@ -67,6 +67,24 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_double("mhe.adapt_max_s", &m.adapt_max_s, 1e-3, 3600.0, "s", "Longest inflation; a NIS level still high after it is the new baseline");
   s.add_double("mhe.gap_reset_s", &m.gap_reset_s, 1e-3, 3600.0, "s", "A gap longer than this re-initializes the estimator");
   s.add_double("mhe.event_sigma", &m.event_sigma, 1e-9, 1.0, "cycles", "Extra std of event measurements");
+
+  // Sensed gait events (gaitcast/sensed_events): screening and fusion (docs/method.md G8, G9, G30).
+  SensedEventConfig& e = m.sensed;
+  s.add_double("sensed_events.clock_window_s", &c.event_clock_window_s, 0.5, 3600.0, "s",
+               "Events stamped further than this from the subject's newest joint_state are refused (event_clock_mismatch, G30)");
+  s.add_int("sensed_events.inbox_depth", &c.event_inbox_depth, 1, 1024, "events",
+            "Queued sensed events per subject before the oldest is dropped");
+  s.add_double("sensed_events.max_age_s", &e.max_age_s, 1e-3, 5.0, "s", "Older than this behind the newest sample: event_late");
+  s.add_double("sensed_events.max_lead_s", &e.max_lead_s, 0.0, 1.0, "s",
+               "Stamped further ahead of the newest sample: event_implausible");
+  s.add_double("sensed_events.duplicate_s", &e.duplicate_s, 0.0, 0.5, "s", "Same leg and kind closer than this: event_duplicate");
+  s.add_double("sensed_events.min_interval", &e.min_interval, 0.0, 0.999, "cycles",
+               "Same leg and kind sooner than this after the last: event_implausible (G8)");
+  s.add_double("sensed_events.gate_sigmas", &e.gate_sigmas, 1e-3, 100.0, "std", "Innovation gate (G8): beyond it event_inconsistent");
+  s.add_double("sensed_events.gate_min_cycles", &e.gate_min_cycles, 0.0, 0.5, "cycles", "The gate is never tighter than this (G8)");
+  s.add_double("sensed_events.stride_cv", &e.stride_cv, 1e-3, 1.0, "", "Stride-to-stride variation of v behind the event-interval measurement (G8)");
+  s.add_double("sensed_events.timing_rate", &e.timing_rate, 0.0, 1.0, "", "Weight of each event in the subject's timing offset (G9)");
+  s.add_double("sensed_events.timing_max_cycles", &e.timing_max_cycles, 0.0, 0.3, "cycles", "Bound of the timing offsets (G9)");
 }
 
 void validate(EstimatorServiceConfig& c) {

@@ -34,7 +34,12 @@ struct EstimatorServiceConfig {
   double subject_timeout_s = 60.0;  ///< forget a subject silent this long, s
   std::vector<std::string> shard_subjects;  ///< serve only these ids (content filter); empty = all
   std::string shard_pattern;     ///< or ids matching this SQL LIKE pattern ('%' any, '_' one char)
-  EstimatorConfig mhe;
+  /// Sensed gait events further than this from the subject's newest JointState stamp are
+  /// not on its stream clock (another host's or a restarted sensor's clock): refused as
+  /// event_clock_mismatch before the estimator sees them (docs/method.md G30), s. 0.5..3600.
+  double event_clock_window_s = 5.0;
+  int event_inbox_depth = 16;    ///< queued sensed events per subject before the oldest is dropped
+  EstimatorConfig mhe;           ///< mhe.sensed: the sensed_events.* keys (G8, G9)
   std::string mhe_formulation = "condensed";
 };
 

@@ -10,7 +10,10 @@
 namespace gaitcast::estimator {
 
 SubjectSlot::SubjectSlot(std::string subject_id, SharedContext& shared)
-    : id_(std::move(subject_id)), shared_(shared), inbox_(std::max<std::size_t>(1, shared.inbox_depth)) {
+    : id_(std::move(subject_id)),
+      shared_(shared),
+      inbox_(std::max<std::size_t>(1, shared.inbox_depth)),
+      events_(std::max<std::size_t>(1, shared.event_inbox_depth)) {
   out_.subject_id(id_);
   out_.model_id(shared_.model_id);
 }
@@ -58,18 +61,27 @@ void SubjectSlot::drain() {
   // the IDL (fastddsgen -typeobject), far too slow per sample; copy-assignment does not.
   Item& item = current_;
   for (;;) {
+    bool event = false;
     {
       std::lock_guard<std::mutex> lock(inbox_mutex_);
-      if (count_ == 0) {
+      if (event_count_ > 0) {
+        current_event_ = events_[event_head_];
+        event_head_ = (event_head_ + 1) % events_.size();
+        --event_count_;
+        event = true;
+      } else if (count_ == 0) {
         scheduled_ = false;
         return;
+      } else {
+        item = inbox_[head_];
+        head_ = (head_ + 1) % inbox_.size();
+        --count_;
       }
-      item = inbox_[head_];
-      head_ = (head_ + 1) % inbox_.size();
-      --count_;
     }
     try {
-      if (item.tick) {
+      if (event) {
+        on_event(current_event_);
+      } else if (item.tick) {
         on_tick(item.receipt_ns);
       } else {
         on_sample(item.sample, item.receipt_ns);

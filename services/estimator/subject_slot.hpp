@@ -46,12 +46,14 @@ struct SharedContext {
   std::int64_t gap_after_ns = 25'000'000;  ///< silence before bridging ticks publish
   std::int64_t frozen_after_ns = 150'000'000;  ///< stuck-channel detection (0 = off)
   std::size_t inbox_depth = 16;
+  std::size_t event_inbox_depth = 16;
+  std::int64_t event_clock_window_ns = 5'000'000'000;  ///< G30: farther from the joint stamps = another clock
   /// Writes a GaitState (thread-safe); false when the write failed.
   std::function<bool(const msg::GaitState&)> publish;
   svc::ReasonCounters reasons;
   svc::LatencyStats latency;
   std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
-      publish_failures{0}, reinitializations{0}, internal_errors{0}, half_cycle_jumps{0};
+      publish_failures{0}, reinitializations{0}, internal_errors{0}, half_cycle_jumps{0}, events_used{0};
 };
 
 class SubjectSlot {
@@ -63,8 +65,26 @@ class SubjectSlot {
   bool post(const msg::JointState& sample, std::int64_t receipt_mono_ns);
   /// Any thread. Queues a bridging tick for `now_mono_ns`. True: schedule the slot.
   bool post_tick(std::int64_t now_mono_ns);
-  /// Worker thread: processes the inbox until it is empty.
+  /// Any thread. Queues a sensed gait event in its own small inbox, so the joint samples'
+  /// drop-oldest policy never evicts one (a full event inbox drops its oldest, counted as
+  /// dropped). True: schedule the slot.
+  bool post_event(const msg::SensedGaitEvent& sample);
+  /// Worker thread: processes the inbox until it is empty (queued events first: they were
+  /// stamped before the samples still queued).
   void drain();
+
+  /// This subject's sensed events per outcome since it appeared: the estimator's verdicts
+  /// (index = EventVerdict) and the refusals before it (clock mismatch, malformed). Any thread.
+  struct EventCounts {
+    std::array<std::uint64_t, kEventVerdicts> verdict{};
+    std::uint64_t clock_mismatch = 0, malformed = 0;
+    bool operator==(const EventCounts& o) const {
+      return verdict == o.verdict && clock_mismatch == o.clock_mismatch && malformed == o.malformed;
+    }
+  };
+  EventCounts event_counts() const;
+  /// The status thread's record of what it last logged for this subject (status thread only).
+  EventCounts& logged_event_counts() { return logged_events_; }
 
   const std::string& id() const { return id_; }
   /// Local CLOCK_MONOTONIC of the last accepted sample (0 = none yet).
@@ -81,6 +101,9 @@ class SubjectSlot {
   };
   void on_sample(const msg::JointState& js, std::int64_t receipt_ns);
   void on_tick(std::int64_t now_ns);
+  /// A sensed event: placed on the subject's clock, checked (G30) and given to observe_event().
+  void on_event(const msg::SensedGaitEvent& ev);
+  void count_event(EventVerdict v);
   void reject(svc::Reason r) { shared_.reasons.add(r); }
   /// Masks channels whose angle is stuck while others move (see Reason::kFrozenChannel).
   void mask_frozen_channels(std::int64_t stamp_ns);
@@ -100,6 +123,9 @@ class SubjectSlot {
   std::size_t head_ = 0, count_ = 0;
   bool scheduled_ = false;
   Item current_;  // drain()'s copy of the item in process (built once: see drain)
+  std::vector<msg::SensedGaitEvent> events_;  // ring, own depth
+  std::size_t event_head_ = 0, event_count_ = 0;
+  msg::SensedGaitEvent current_event_;
 
   // Worker-owned from here on.
   std::unique_ptr<GaitEstimator> estimator_;
@@ -132,6 +158,10 @@ class SubjectSlot {
   bool bridging_ = false;  // currently publishing predicted states
   Eigen::MatrixXd scratch_;
   HorizonPrediction horizon_;
+
+  std::array<std::atomic<std::uint64_t>, kEventVerdicts> event_verdicts_{};
+  std::atomic<std::uint64_t> event_clock_mismatch_{0}, event_malformed_{0};
+  EventCounts logged_events_;
 
   std::atomic<std::int64_t> last_receipt_{0};
   std::atomic<bool> bridge_possible_{false};

@@ -139,6 +139,7 @@ TEST(MessageBounds, ChecksMatchTheBoundsInTheIdl) {
   collect_bounds("EventPrediction", msg::GetCompleteEventPredictionObject(), idl);
   collect_bounds("LegEvents", msg::GetCompleteLegEventsObject(), idl);
   collect_bounds("GaitEvents", msg::GetCompleteGaitEventsObject(), idl);
+  collect_bounds("SensedGaitEvent", msg::GetCompleteSensedGaitEventObject(), idl);
   collect_bounds("HorizonRequest", msg::GetCompleteHorizonRequestObject(), idl);
   collect_bounds("HorizonPrediction", msg::GetCompleteHorizonPredictionObject(), idl);
   collect_bounds("HorizonReply", msg::GetCompleteHorizonReplyObject(), idl);

@@ -10,7 +10,7 @@ namespace {
 
 const std::string kLocalXml = GAITCAST_SOURCE_DIR "/deploy/profiles/local.xml";
 constexpr StreamKind kAllKinds[] = {StreamKind::kSensor, StreamKind::kEstimate,
-                                    StreamKind::kRequest, StreamKind::kReply, StreamKind::kStatus};
+                                    StreamKind::kRequest, StreamKind::kReply, StreamKind::kStatus, StreamKind::kEvent};
 
 ParticipantPtr local_xml_participant() {
   ParticipantConfig config;
