@@ -22,13 +22,14 @@ if(GAITCAST_ASAN)
   set(system_test_env "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
 
+# Extra arguments are further test properties (e.g. RESOURCE_LOCK for tests sharing a domain).
 function(gaitcast_add_system_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE gaitcast_system_support GTest::gtest_main)
   # The services must be built before these tests run.
   add_dependencies(${name} gaitcast gaitcast-encoder-bridge gaitcast-estimator gaitcast-prediction)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 90 LABELS system FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}")
+    PROPERTIES TIMEOUT 90 LABELS system FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}" ${ARGN})
 endfunction()
 
 gaitcast_add_system_test(test_end_to_end)
@@ -43,6 +44,8 @@ gaitcast_add_system_test(test_config)
 gaitcast_add_system_test(test_file_trust)
 # Sensor faults end to end with recovery against the truth (issue 7 item 1): domains 210-218.
 gaitcast_add_system_test(test_sensor_faults)
+# Foot-sensor events through the services (sensed_events): both tests on domain 219, one at a time.
+gaitcast_add_system_test(test_sensed_events_dds RESOURCE_LOCK dds_domain_219)
 # kill -9 of the bridge / prediction service, /dev/shm of each service (issue 7 item 2): 204, 206-209 (on a private /dev/shm each).
 gaitcast_add_system_test(test_crashes)
 # In-process, no DDS: the bridge's sources and pipeline.
