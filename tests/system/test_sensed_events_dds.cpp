@@ -148,6 +148,11 @@ TEST(SensedEvents, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreNoWorse)
     Vector6 angle;
     std::uint8_t valid = 0;
     ASSERT_FALSE(svc::from_msg(*it->second, model.modes(), est, angle, valid).has_value());
+    // Set here from the wire, not trusted from from_msg: that is the copy under test.
+    for (int leg = 0; leg < kLegs; ++leg)
+      for (int e = 0; e < kEvents; ++e)
+        est.event_phase_offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)] =
+            it->second->event_phase_offset()[static_cast<std::size_t>(leg * kEvents + e)];
     EventPrediction want;
     predictor.predict_events(est, want);
     for (int leg = 0; leg < kLegs; ++leg)
