@@ -4,10 +4,13 @@
 //   kind 0: JointState -> svc::from_msg (the estimator's input conversion);
 //   kind 1: GaitState -> svc::from_msg -> Predictor events -> GaitEvents, stored as the
 //           prediction service does, then a HorizonRequest -> RequestHandler::answer.
+//   kind 2: SensedGaitEvent -> svc::from_msg (the estimator's event conversion), then a
+//           locked estimator's observe_event() (screening and gate, G8).
 // Everything published (GaitEvents, HorizonReply) must be finite and within the IDL bounds.
 //
-// Input: byte 0 kind; kind 0: int64 origin_ns (LE) then the JointState payload; kind 1: u16
-// length (LE) of the GaitState payload, that payload, then the HorizonRequest payload.
+// Input: byte 0 kind (mod 3); kinds 0 and 2: int64 origin_ns (LE) then the JointState /
+// SensedGaitEvent payload; kind 1: u16 length (LE) of the GaitState payload, that payload,
+// then the HorizonRequest payload.
 // Payloads are CDR with the 4-byte encapsulation header, as on the wire (corpus/ from
 // make_msg_seeds.cpp).
 #include <algorithm>
@@ -25,6 +28,7 @@
 #include "dds/message_bounds.hpp"
 #include "dds/topic.hpp"
 #include "fuzz_support.hpp"
+#include "gait/estimator.hpp"
 #include "gait/model_io.hpp"
 #include "prediction/request_handler.hpp"
 #include "prediction/subject_store.hpp"
@@ -89,6 +93,34 @@ void joint_state(fuzz::ByteReader& in, const std::uint8_t* rest, std::size_t res
     if (out.velocity.valid & (1u << c)) check_finite(out.velocity.z(c), "valid velocity");
     if (out.angle_valid & (1u << c)) check_finite(out.angle_rad(c), "valid angle");
   }
+}
+
+void sensed_event(fuzz::ByteReader& in, const std::uint8_t* rest, std::size_t rest_size) {
+  std::int64_t origin = 0;
+  for (int i = 0; i < 8; ++i) origin |= static_cast<std::int64_t>(static_cast<std::uint64_t>(in.u8()) << (8 * i));
+  msg::SensedGaitEvent ev;
+  if (!receive<msg::SensedGaitEventPubSubType>(rest + 8, rest_size > 8 ? rest_size - 8 : 0, ev)) {
+    return fuzz::note("SensedGaitEvent not delivered (malformed or out of bounds)");
+  }
+  EventObservation obs;
+  if (const auto reason = svc::from_msg(ev, origin, obs)) {
+    return fuzz::note(std::string("SensedGaitEvent refused: ") + svc::to_string(*reason));
+  }
+  GAITCAST_FUZZ_CHECK(obs.leg == Leg::Left || obs.leg == Leg::Right, "leg outside the enum");
+  GAITCAST_FUZZ_CHECK(static_cast<int>(obs.event) >= 0 && static_cast<int>(obs.event) < kEvents, "event outside the enum");
+  check_finite(obs.t_s, "event time");
+  // A tracking estimator at t = 0 (start_from), as the service's would be: any verdict, no crash.
+  static GaitEstimator estimator(model(), EstimatorConfig{});
+  const int n = state_size(model()->modes());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+  mean(kIdxV) = 0.9;
+  mean(kIdxDs) = 0.5;
+  estimator.start_from(0.0, mean, Eigen::MatrixXd::Identity(n, n) * 1e-4);
+  const EventVerdict verdict = estimator.observe_event(obs);
+  fuzz::note(std::string("SensedGaitEvent verdict ") + to_string(verdict));
+  for (const auto& leg : estimator.estimate().event_phase_offset)
+    for (double o : leg) check_finite(o, "event_phase_offset");
+  for (int i = 0; i < n; ++i) check_finite(estimator.estimate().x(i), "state after the event");
 }
 
 void gait_state(const std::uint8_t* data, std::size_t size) {
@@ -160,10 +192,10 @@ void gait_state(const std::uint8_t* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   fuzz::ByteReader in(data + 1, size - 1);
-  if (data[0] % 2 == 0) {
-    joint_state(in, data + 1, size - 1);
-  } else {
-    gait_state(data + 1, size - 1);
+  switch (data[0] % 3) {
+    case 0: joint_state(in, data + 1, size - 1); break;
+    case 1: gait_state(data + 1, size - 1); break;
+    default: sensed_event(in, data + 1, size - 1); break;
   }
   return 0;
 }

@@ -84,7 +84,7 @@ def joint_state(stamp_ns, vel, valid=(1,) * 6):
     return c.payload()
 
 
-def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3):
+def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, -0.02, 0.03, 0.0, 0.01, 0.0, -0.01)):
     n = modes + 3
     c = Cdr()
     c.string("s01")
@@ -114,8 +114,22 @@ def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3):
     c.put("I", 6)                        # nis_dof
     c.put("d", 1.02)                     # nis_window_per_dof
     c.put("B", 1)                        # conforming
+    c.put("d", 1.0)                      # variance_scale (the seeds lacked it: never delivered)
     c.put("q", 60_000)                   # compute_ns
     c.put("5B", 1 if locked else 0, 0, 0, 0, 0)  # locked diverged reinitialized after_gap bridging_gap
+    c.put("Q", 12)                       # sensed_events_used
+    c.put("8d", *offsets)                # event_phase_offset [leg * 4 + event]
+    return c.payload()
+
+
+def sensed_event(stamp_ns, leg=0, event=0, confidence=1.0):
+    c = Cdr()
+    c.string("s01")
+    c.string("insole_l")
+    c.put("q", stamp_ns)                 # stamp_ns
+    c.put("I", leg)                      # leg
+    c.put("I", event)                    # event
+    c.put("d", confidence)
     return c.payload()
 
 
@@ -145,3 +159,9 @@ write("msg_conversions", "gait_state_not_locked",
       gait_input(gait_state(MODES, locked=False, mode=1), horizon_request([0.2], mask=1)))
 write("msg_conversions", "gait_state_wrong_modes",
       gait_input(gait_state(MODES + 1), horizon_request([0.2])))
+write("msg_conversions", "gait_state_offset_too_big",
+      gait_input(gait_state(MODES, offsets=(0.9,) + (0.0,) * 7), horizon_request([0.2])))
+write("msg_conversions", "sensed_event", bytes([2]) + struct.pack("<q", 1_000_000_000) +
+      sensed_event(1_020_000_000, leg=1, event=3, confidence=0.8))
+write("msg_conversions", "sensed_event_bad_enum", bytes([2]) + struct.pack("<q", 0) +
+      sensed_event(-5, leg=9, event=0, confidence=float("nan")))
