@@ -54,3 +54,7 @@ target_link_libraries(test_bridge_pipeline PRIVATE gaitcast_bridge GTest::gtest 
 target_compile_definitions(test_bridge_pipeline PRIVATE GAITCAST_SYSTEM_MODEL="${system_model_dir}/model.json")
 gtest_discover_tests(test_bridge_pipeline DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS system FIXTURES_REQUIRED system_model)
+# In-process, no DDS: the bridge's simulated foot sensor and its events.* keys.
+add_executable(test_bridge_foot_sensor test_bridge_foot_sensor.cpp)
+target_link_libraries(test_bridge_foot_sensor PRIVATE gaitcast_bridge GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_bridge_foot_sensor DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
