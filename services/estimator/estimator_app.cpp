@@ -141,7 +141,7 @@ void EstimatorApp::on_event(msg::SensedGaitEvent&& sample) {
   if (slot->post_event(sample)) pool_->schedule(std::move(slot));
 }
 
-void EstimatorApp::account_events() {
+void EstimatorApp::account_events(bool final_counts) {
   const dds::ReaderCounters ec = event_reader_->counters();
   const std::uint64_t malformed = ec.callback_errors + ec.out_of_bounds + ec.rejected + event_topic_->deserialize_failures();
   shared_.reasons.add(svc::Reason::kEventMalformed, malformed - event_reader_malformed_);
@@ -153,7 +153,7 @@ void EstimatorApp::account_events() {
     // Only when something other than acceptance happened: one line per stride otherwise.
     SubjectSlot::EventCounts now_refused = now, logged_refused = logged;
     now_refused.verdict[0] = logged_refused.verdict[0] = 0;
-    if (now_refused == logged_refused) continue;
+    if (final_counts ? now == SubjectSlot::EventCounts{} : now_refused == logged_refused) continue;
     std::string text;
     for (int v = 0; v < kEventVerdicts; ++v) {
       const std::uint64_t n = now.verdict[static_cast<std::size_t>(v)];
@@ -161,7 +161,7 @@ void EstimatorApp::account_events() {
     }
     if (now.clock_mismatch > 0) text += ", clock_mismatch " + std::to_string(now.clock_mismatch);
     if (now.malformed > 0) text += ", malformed " + std::to_string(now.malformed);
-    ctx_.log->info("subject {}: sensed events {}", id, text);
+    ctx_.log->info("subject {}: sensed events {}{}", id, text, final_counts ? " (final)" : "");
     logged = now;
   }
 }
@@ -251,6 +251,7 @@ int EstimatorApp::run() {
     watchdog_.end(0);
   }
   publish_status();
+  account_events(true);
   return 0;
 }
 

@@ -41,8 +41,9 @@ class EstimatorApp {
   /// DDS listener thread: a sensed event to its subject's slot (never creates one).
   void on_event(msg::SensedGaitEvent&& sample);
   /// The sensed-event reader's refusals into the reasons; a log line per subject whose
-  /// event outcomes changed since the last one (status thread).
-  void account_events();
+  /// event outcomes changed since the last one (status thread); at the end (final_counts)
+  /// one line for every subject that had any.
+  void account_events(bool final_counts = false);
   std::shared_ptr<SubjectSlot> find_or_create(std::string_view id);
   void housekeeping(std::int64_t now_ns);
   void publish_status();

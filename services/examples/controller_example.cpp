@@ -23,7 +23,7 @@
 //
 // --log-dir DIR writes what arrived, for offline comparison with the truth (deploy/demo-summary):
 //   events.csv  every GaitEvents sample (receipt time, stamps, locked, phases, 8 time-to-next)
-//   states.csv  every GaitState sample (stamps, mode, solver, compute_ns, angles)
+//   states.csv  every GaitState sample (stamps, mode, solver, compute_ns, angles, sensed_events_used)
 //   replies.csv one row per horizon of every reply (status, stamps, predicted angles and std)
 //   joints.csv  with --log-joints: every JointState (seq, stamps, filter delay, angles); needs
 //               read access to gaitcast/joint_state (not granted to controllers under `secure`)
@@ -133,7 +133,7 @@ void log_state(std::FILE* f, const Arrived<msg::GaitState>& a) {
                static_cast<int>(s.mode()), s.locked() ? 1 : 0, static_cast<int>(s.solver_status()), s.iterations(),
                static_cast<long long>(s.compute_ns()), s.v_hz(), s.s_l(), s.s_r());
   for (int c = 0; c < 6; ++c) std::fprintf(f, ",%.6f", s.angle_rad()[static_cast<std::size_t>(c)]);
-  std::fprintf(f, "\n");
+  std::fprintf(f, ",%llu\n", static_cast<unsigned long long>(s.sensed_events_used()));
 }
 
 void log_joint(std::FILE* f, const Arrived<msg::JointState>& a) {
@@ -223,7 +223,7 @@ int run(int argc, char** argv) {
       states_csv = std::make_unique<CsvFile>(log_dir + "/states.csv",
                                              "recv_mono_ns,seq,stamp_ns,joint_seq,joint_publish_mono_ns,publish_mono_ns,"
                                              "mode,locked,solver_status,iterations,compute_ns,v_hz,s_l,s_r," +
-                                                 joined("angle", 6));
+                                                 joined("angle", 6) + ",sensed_events_used");
       replies_csv = std::make_unique<CsvFile>(log_dir + "/replies.csv",
                                               "request_mono_ns,recv_mono_ns,request_id,status,state_seq,state_stamp_ns,"
                                               "estimate_age_ns,locked,horizon_s,target_stamp_ns," + joined("angle", 6) +
