@@ -11,8 +11,9 @@ namespace {
 
 // idl/gaitcast.idl: the types whose readers filter, and their first member. A test serializes
 // one sample of each (tests/integration/test_id_filter.cpp), so reordering the IDL fails it.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kIdFields{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 6> kIdFields{{
     {"gaitcast::msg::JointState", "subject_id"},
+    {"gaitcast::msg::SensedGaitEvent", "subject_id"},
     {"gaitcast::msg::GaitState", "subject_id"},
     {"gaitcast::msg::GaitEvents", "subject_id"},
     {"gaitcast::msg::HorizonRequest", "client_id"},

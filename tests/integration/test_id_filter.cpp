@@ -107,6 +107,11 @@ TEST(IdFilterPayload, EveryFilteredTypeStartsWithItsId) {
   js.subject_id("subj-js");
   EXPECT_EQ(id_in_payload<msg::JointStatePubSubType>(js, buf), "subj-js");
   EXPECT_EQ(id_field_of("gaitcast::msg::JointState"), "subject_id");
+  msg::SensedGaitEvent se;
+  se.subject_id("subj-se");
+  se.source_id("not-this");
+  EXPECT_EQ(id_in_payload<msg::SensedGaitEventPubSubType>(se, buf), "subj-se");
+  EXPECT_EQ(id_field_of("gaitcast::msg::SensedGaitEvent"), "subject_id");
   msg::GaitState gs;
   gs.subject_id("subj-gs");
   EXPECT_EQ(id_in_payload<msg::GaitStatePubSubType>(gs, buf), "subj-gs");

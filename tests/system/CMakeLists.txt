@@ -29,7 +29,7 @@ function(gaitcast_add_system_test name)
   # The services must be built before these tests run.
   add_dependencies(${name} gaitcast gaitcast-encoder-bridge gaitcast-estimator gaitcast-prediction)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 90 LABELS system FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}" ${ARGN})
+    PROPERTIES ${ARGN} TIMEOUT 90 LABELS system FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}")
 endfunction()
 
 gaitcast_add_system_test(test_end_to_end)

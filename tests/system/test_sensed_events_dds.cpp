@@ -111,7 +111,7 @@ double median(std::vector<double> x) {
   return x.empty() ? NAN : x[x.size() / 2];
 }
 
-TEST(SensedEvents, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreNoWorse) {
+TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreNoWorse) {
   const SensorRun off = run_walk(false);
   const SensorRun on = run_walk(true);
   ASSERT_GT(on.states.size(), 500u);
@@ -203,7 +203,7 @@ std::int64_t last_true_ic(const JointInjector& inj, std::int64_t stamp_ns) {
   return t;
 }
 
-TEST(SensedEvents, BadSensorSamplesAreRefusedAndCountedAndTheEstimatorKeepsTracking) {
+TEST(SensedEventsDds, BadSensorSamplesAreRefusedAndCountedAndTheEstimatorKeepsTracking) {
   Launcher launch(kDomain, "sensed-bad");
   Observer observer(kDomain);
   auto estimator = launch.estimator();
@@ -223,9 +223,18 @@ TEST(SensedEvents, BadSensorSamplesAreRefusedAndCountedAndTheEstimatorKeepsTrack
   };
   auto reaches = [&](const char* reason, std::uint64_t n) { return wait_until([&] { return count(reason) >= n; }, 5s); };
 
-  // Before any joint sample: no subject, no clock.
-  events.send("synth01", 1);
-  ASSERT_TRUE(reaches("event_unknown_subject", 1)) << estimator->log();
+  // Before any joint sample: no subject, no clock. Sent until counted: the writer may match the
+  // estimator's reader before that reader has matched it (asymmetric discovery), and a volatile
+  // reader does not receive what was written before.
+  int polls = 0;
+  ASSERT_TRUE(wait_until([&] {
+    if (polls++ % 20 == 0) events.send("synth01", 1);  // every 200 ms
+    return count("event_unknown_subject") >= 1;
+  }, 10s)) << estimator->log();
+  // Settled once two more status samples have come (every report in flight is counted by then).
+  const std::uint64_t status_seq = observer.status("estimator")->seq();
+  ASSERT_TRUE(wait_until([&] { return observer.status("estimator")->seq() >= status_seq + 2; }, 5s));
+  const std::uint64_t unknown_before = count("event_unknown_subject");
 
   // Lock on (2.5 s of walk), then stop just after a true initial contact of the left leg.
   injector.publish_good(250);
@@ -260,7 +269,7 @@ TEST(SensedEvents, BadSensorSamplesAreRefusedAndCountedAndTheEstimatorKeepsTrack
   EXPECT_TRUE(reaches("event_clock_mismatch", 2));
   EXPECT_TRUE(reaches("event_implausible", 1));
   EXPECT_TRUE(reaches("event_late", 1));
-  EXPECT_TRUE(reaches("event_unknown_subject", 2));
+  EXPECT_TRUE(reaches("event_unknown_subject", unknown_before + 1));
   EXPECT_TRUE(reaches("bad_id", 1));
   EXPECT_TRUE(reaches("event_malformed", 1));
 
