@@ -1,7 +1,7 @@
 // Foot-sensor events (gaitcast/sensed_events) through the real services: (a) the bridge's
 // simulated foot sensor on a synthetic walk makes GaitState.sensed_events_used grow, the
 // prediction service's events carry the estimator's G9 offsets, and the IC events the
-// controller receives are no worse than without the sensor; (b) bad sensor samples are refused
+// controller receives are at least as accurate as without the sensor; (b) bad sensor samples are refused
 // and counted under their reason, and the estimator neither dies nor diverges.
 //
 // Domain 219 for both tests (the only free system-test id): ctest runs them one at a time
@@ -111,7 +111,7 @@ double median(std::vector<double> x) {
   return x.empty() ? NAN : x[x.size() / 2];
 }
 
-TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreNoWorse) {
+TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreAtLeastAsAccurate) {
   const SensorRun off = run_walk(false);
   const SensorRun on = run_walk(true);
   ASSERT_GT(on.states.size(), 500u);
@@ -172,8 +172,9 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersIcEventsAreNoWor
   const double m_off = median(e_off), m_on = median(e_on);
   std::printf("IC |error| 0.2 s ahead: median %.2f ms without the sensor (n %zu), %.2f ms with it (n %zu); %llu events used\n",
               m_off, e_off.size(), m_on, e_on.size(), static_cast<unsigned long long>(used));
-  // "No worse", with 1 ms for run-to-run scheduling noise (decimation phase, lock-on instant).
-  EXPECT_LE(m_on, m_off + 1.0);
+  // At least as accurate. Measured (5 runs): 1.61 ms without, 1.09-1.14 ms with; with the
+  // prediction service dropping the G9 offsets 2.17 ms.
+  EXPECT_LE(m_on, m_off);
 }
 
 // ---------------------------------------------------------------------------------------------
