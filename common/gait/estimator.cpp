@@ -60,7 +60,10 @@ GaitEstimator::GaitEstimator(std::shared_ptr<const GaitModel> model, const Estim
       I_n_(Eigen::MatrixXd::Identity(n_, n_)),
       sensed_(cfg_.sensed) {
   const int m = model_->modes();
-  lower_ << cfg_.v_min, -HUGE_VAL, cfg_.ds_min, Eigen::VectorXd::Constant(m, -cfg_.latent_bound);
+  // G12: Table II's v_min, lowered to 10 % below the slowest trained stride when the model has
+  // seen slower walking than that bound allows (never below 0.1 Hz).
+  const double v_floor = std::max(0.1, std::min(cfg_.v_min, 0.9 / model_->stats().stride_time_max_s));
+  lower_ << v_floor, -HUGE_VAL, cfg_.ds_min, Eigen::VectorXd::Constant(m, -cfg_.latent_bound);
   upper_ << cfg_.v_max, HUGE_VAL, cfg_.ds_max, Eigen::VectorXd::Constant(m, cfg_.latent_bound);
   solver_.set_bounds(lower_, upper_);
   window_.reserve(static_cast<std::size_t>(cfg_.window) + 1);
@@ -125,7 +128,7 @@ void GaitEstimator::start_from(double t_s, const Eigen::VectorXd& mean, const Ei
 }
 
 double GaitEstimator::measurement_variance(double v) const {
-  const double vv = std::max(v, cfg_.v_min);
+  const double vv = std::max(v, lower_(kIdxV));
   // eq. (30) is the model's own residual; a real sensor adds its noise on top (independent).
   return vv * vv * model_->sigma2() + cfg_.velocity_noise_std * cfg_.velocity_noise_std;
 }
@@ -188,6 +191,7 @@ void GaitEstimator::start_initialization(bool diverged) {
   est_.diverged = diverged;
   ++est_.reinitializations;
   sensed_.restart();  // the same subject: keep its event timings (G9), forget the order history
+  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
   window_.clear();
   have_solution_ = false;
   have_scaling_ = false;
@@ -420,7 +424,10 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
   if (verdict == EventVerdict::Accepted) verdict = fuse_event(ev);
   sensed_.count(verdict);
   est_.sensed_events_used = sensed_.used();
-  est_.event_phase_offset = sensed_.offsets();
+  std::array<double, kEvents> model_phase{};
+  for (GaitEvent e : kAllEvents) model_phase[static_cast<std::size_t>(e)] = model_->has_event(e) ? model_->mean_event_phase(e) : 0.0;
+  est_.event_phase_offset = sensed_.offsets(model_phase);
+  for (Leg leg : {Leg::Left, Leg::Right}) est_.sensed_timing[static_cast<std::size_t>(leg)] = sensed_.timing(leg);
   return verdict;
 }
 

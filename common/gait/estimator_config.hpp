@@ -51,7 +51,8 @@ struct EstimatorConfig {
 
   // Bounds (eq. 22–24, Table II).
   double latent_bound = 5.0;  ///< |x*_i| <= latent_bound
-  double v_min = 0.4;         ///< s^-1
+  /// s^-1 (Table II). A model trained on slower strides lowers it (docs/method.md G12).
+  double v_min = 0.4;
   double v_max = 1.5;         ///< s^-1
   double ds_min = 0.45;       ///< lower bound on s_l - s_r
   double ds_max = 0.55;       ///< upper bound on s_l - s_r

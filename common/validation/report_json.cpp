@@ -3,6 +3,7 @@
 // warm-up block, every event rule, the Fig. 7 ratios and the configuration echo.
 #include <cmath>
 
+#include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
 
 namespace gaitcast::validation {
@@ -79,6 +80,14 @@ json ratios_json(const ModelRun& lat, const ModelRun& base, int rule) {
   return j;
 }
 
+json calibration_json(const UncertaintyCalibration& c) {
+  if (!c.calibrated()) return nullptr;
+  json ev = json::object();
+  for (GaitEvent e : kAllEvents) ev[to_string(e)] = c.event[static_cast<std::size_t>(e)];
+  return {{"angle_std_scale", c.angle}, {"velocity_std_scale", c.velocity}, {"event_std_scale", ev}, {"folds", c.folds},
+          {"samples", c.samples}};
+}
+
 json event_sensor_json(const EventSensorConfig& s) {
   if (!s.enabled()) return nullptr;
   json events = json::array();
@@ -102,7 +111,11 @@ json config_json(const ValidationConfig& c) {
           {"training", {{"modes", c.training.modes}, {"points", c.training.points}, {"harmonics", c.training.harmonics}}},
           {"baseline_q_factor", c.baseline_q_factor},
           {"event_sensor", event_sensor_json(c.run.event_sensor)},
-          {"jobs", c.jobs}};
+          {"calibration", {{"folds", c.calibration.folds}, {"target", c.calibration.target}}},
+          {"jobs", c.jobs},
+          // Scored only after each trial's first calibration_walk_s (personalize adapts from them).
+          {"calibration_walk_s", c.calibration_walk_s},
+          {"adaptation", {{"prior_strides", c.adaptation.prior_strides}, {"recenter_latent", c.adaptation.recenter_latent}}}};
 }
 
 }  // namespace
@@ -141,11 +154,13 @@ json metrics_json(const ValidationResult& res) {
   base["warmup"] = block_json(res.baseline.warmup, rule);
   j["baseline"] = base;
   j["ratios_latent_over_baseline"] = ratios_json(res.latent, res.baseline, rule);
+  j["peers"] = peers_json(res, rule);
   j["reinitializations"] = res.latent.reinitializations;
   j["sensed_events"] = res.latent.sensed_events;
   j["modes"] = res.latent_modes;
   j["config"] = config_json(res.config);
   if (!res.model_path.empty()) j["model"] = res.model_path;
+  if (res.protocol != Protocol::Loso) j["model_calibration"] = calibration_json(res.model_calibration);
   j["wall_time_s"] = res.wall_s;
   json folds = json::array();
   for (const Fold& f : res.folds) {
@@ -153,7 +168,8 @@ json metrics_json(const ValidationResult& res) {
     for (const auto& p : f.training_files)
       if (subject_id_from_path(p) == f.held_out) ++leaked;
     folds.push_back({{"held_out", f.held_out}, {"train_trials", f.train.size()}, {"test_trials", f.test.size()},
-                     {"training_files", f.training_files.size()}, {"training_files_of_held_out_subject", leaked}});
+                     {"training_files", f.training_files.size()}, {"training_files_of_held_out_subject", leaked},
+                     {"calibration", calibration_json(f.calibration)}});
   }
   j["folds"] = folds;
   double delay = 0.0;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "validation/paper_reference.hpp"
+#include "validation/peers/peer_report.hpp"
 #include "validation/report.hpp"
 
 namespace gaitcast::validation {
@@ -133,6 +134,14 @@ std::string report_markdown(const ValidationResult& res, const json& m) {
        "complete IC→IC stride (the stride of either leg that starts first) — is reported separately (see *Warm-up "
        "stride* below) and left out of the main tables and figures. Instants where the estimator is not locked, and "
        "predictions whose horizon passes the trial end, are excluded and counted (see *Excluded*).\n\n";
+  if (res.config.calibration_walk_s > 0.0) {
+    o << "**Calibration walk.** The first " << num(cfg["calibration_walk_s"]) << " s of each trial are not scored"
+      << (res.protocol == Protocol::Personalize
+              ? ": they adapted the model to the trial's subject (docs/method.md G40, prior " +
+                    num(cfg["adaptation"]["prior_strides"]) + " strides); the baseline is the adapted mean"
+              : "")
+      << ". Events count only when their query, 0.2 s before, lies after it.\n\n";
+  }
 
   o << "## Trajectory prediction (Table III)\n\n";
   table3(o, m["trajectory"], true);
@@ -171,6 +180,7 @@ std::string report_markdown(const ValidationResult& res, const json& m) {
        "included), on this machine with " << cfg["jobs"] << " job(s); the paper reports 6 ms mean per instant for "
        "estimation + prediction.\n\n";
 
+  o << peers_markdown(m);
   o << "## Warm-up stride (excluded from the above)\n\n";
   const json& w = m["warmup"];
   o << w["instants"] << " locked instants. Knee velocity error std A/B/C: "

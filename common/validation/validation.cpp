@@ -18,10 +18,12 @@ struct Job {
   std::size_t trial = 0;
   int fold = -1;
   std::shared_ptr<const GaitModel> latent, baseline;
+  std::shared_ptr<const PeerSettings> peers;  ///< null: no peers for this trial
 };
 
 struct JobResult {
   std::optional<TrialRun> latent, baseline;
+  std::map<std::string, ModelRun> peers;
   int strides = 0;
   std::string failure;
 };
@@ -36,6 +38,9 @@ void check(const ValidationConfig& cfg) {
     throw std::invalid_argument("validate: snapshot_every_s must be > 0 and snapshot_points >= 2");
   validate(cfg.run.estimator);
   validate(cfg.training);
+  if (!(cfg.calibration_walk_s >= 0.0))
+    throw std::invalid_argument("validate: calibration_walk_s = " + std::to_string(cfg.calibration_walk_s) + " is invalid (allowed: >= 0)");
+  validate(cfg.adaptation);
 }
 
 /// The paper's mean-only comparison (Fig. 7): process noise lowered 10x "to improve robustness".
@@ -90,6 +95,10 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
         bc.estimator = base_est;
         bc.record_instants = bc.record_snapshots = false;
         r.baseline = run_trial(truth, static_cast<int>(job.trial), job.baseline, bc);
+        if (job.peers)
+          r.peers = run_trial_peers(*job.peers, truth, static_cast<int>(job.trial), r.latent->warmup_end_s,
+                                    r.latent->input_delay_s, *job.latent,
+                                    peer_sensed_events(trial, cfg.run.event_sensor, static_cast<int>(job.trial)));
       } catch (const std::exception& e) {
         r.failure = e.what();
       }
@@ -124,6 +133,8 @@ void run_jobs(const Dataset& data, const std::vector<Job>& jobs, const Validatio
     res.strides += r.strides;
     res.latent.merge(r.latent->run);
     res.baseline.merge(r.baseline->run);
+    if (cfg.peers.enabled && res.peers.not_run.empty() && !jobs[k].peers) ++res.peers.trials_without_fit;
+    merge_peer_runs(res.peers, r.peers);
     res.instants.insert(res.instants.end(), r.latent->instants.begin(), r.latent->instants.end());
     res.snapshots.insert(res.snapshots.end(), r.latent->snapshots.begin(), r.latent->snapshots.end());
   }
@@ -151,11 +162,20 @@ ValidationResult start_result(const Dataset& data, const ValidationConfig& cfg, 
 
 }  // namespace
 
+GaitModel calibrated(const GaitModel& model, const Dataset& train, const ValidationConfig& cfg) {
+  if (cfg.calibration.folds == 0) return model;
+  CalibrationConfig cc = cfg.calibration;
+  cc.jobs = cfg.jobs;
+  const CalibrationResult cal = calibrate_uncertainty(train, cfg.training, cfg.run, cc);
+  return cal.factors.calibrated() ? model.with_calibration(cal.factors) : model;
+}
+
 const char* to_string(Protocol p) {
   switch (p) {
     case Protocol::Loso: return "loso";
     case Protocol::FixedModel: return "fixed-model";
     case Protocol::Lodo: return "lodo";
+    case Protocol::Personalize: return "personalize";
   }
   return "unknown";
 }
@@ -164,7 +184,8 @@ Protocol parse_protocol(const std::string& text) {
   if (text == "loso") return Protocol::Loso;
   if (text == "fixed-model") return Protocol::FixedModel;
   if (text == "lodo") return Protocol::Lodo;
-  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, lodo)");
+  if (text == "personalize") return Protocol::Personalize;
+  throw std::invalid_argument("protocol = '" + text + "' is invalid (allowed: loso, fixed-model, lodo, personalize)");
 }
 
 std::vector<Fold> make_loso_folds(const Dataset& data) {
@@ -205,15 +226,17 @@ ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg) {
   for (std::size_t f = 0; f < res.folds.size(); ++f) {
     Fold& fold = res.folds[f];
     const Dataset train = subset(data, fold.train);
-    auto latent = std::make_shared<const GaitModel>(train_model(train, cfg.training));
+    auto latent = std::make_shared<const GaitModel>(calibrated(train_model(train, cfg.training), train, cfg));
     auto baseline = std::make_shared<const GaitModel>(train_model(train, mean_cfg));
+    fold.calibration = latent->calibration();
     for (const auto& file : latent->provenance().files) fold.training_files.push_back(file.path);
+    const auto peers = cfg.peers.enabled ? fit_fold_peers(train, *latent, cfg.peers, cfg.run.event_sensor, static_cast<int>(f), res.peers) : nullptr;
     if (cfg.progress) {
       cfg.progress("fold " + std::to_string(f + 1) + "/" + std::to_string(res.folds.size()) + ": held out " +
                    fold.held_out + " (" + std::to_string(fold.test.size()) + " trials), trained on " +
                    std::to_string(fold.train.size()) + " trials");
     }
-    for (std::size_t t : fold.test) jobs.push_back({t, static_cast<int>(f), latent, baseline});
+    for (std::size_t t : fold.test) jobs.push_back({t, static_cast<int>(f), latent, baseline, peers});
   }
   run_jobs(data, jobs, cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -225,13 +248,51 @@ ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const Gait
   if (!model) throw std::invalid_argument("validate: null model");
   ValidationResult res = start_result(data, cfg, Protocol::FixedModel);
   res.latent_modes = model->modes();
+  res.model_calibration = model->calibration();
+  ValidationConfig run_cfg = cfg;  // scored after calibration_walk_s too: like-for-like with personalize
+  run_cfg.run.calibration_walk_s = cfg.calibration_walk_s;
+  res.config.run.calibration_walk_s = cfg.calibration_walk_s;
   // No training data here: the baseline is the model's own mean (GaitModel::mean_only(), the
   // same mean and residual variance that training with m = 0 gives).
   auto baseline = std::make_shared<const GaitModel>(model->mean_only());
+  std::shared_ptr<const PeerSettings> peers;
+  if (cfg.peers.enabled && cfg.calibration_walk_s > 0.0)  // the peers' scoring has no calibration walk
+    res.peers.not_run = "fixed-model with a calibration walk: the peers would be scored on other instants";
+  else if (cfg.peers.enabled && cfg.peers.fixed_model_training)
+    peers = fit_fold_peers(*cfg.peers.fixed_model_training, *model, cfg.peers, cfg.run.event_sensor, -1, res.peers);
+  else if (cfg.peers.enabled)
+    res.peers.not_run = "fixed-model without --peer-train-data: no training trials to fit the peers on (G21-G22)";
   std::vector<Job> jobs;
-  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline});
+  for (std::size_t t = 0; t < data.trials.size(); ++t) jobs.push_back({t, -1, model, baseline, peers});
   const auto t0 = std::chrono::steady_clock::now();
-  run_jobs(data, jobs, cfg, res);
+  run_jobs(data, jobs, run_cfg, res);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
+                                  const ValidationConfig& cfg) {
+  if (!(cfg.calibration_walk_s > 0.0)) throw std::invalid_argument("validate: personalize needs calibration_walk_s > 0");
+  ValidationResult res = start_result(data, cfg, Protocol::Personalize);
+  res.latent_modes = generic.modes();
+  ValidationConfig run_cfg = cfg;
+  run_cfg.run.calibration_walk_s = cfg.calibration_walk_s;
+  res.config.run.calibration_walk_s = cfg.calibration_walk_s;
+  if (cfg.peers.enabled) res.peers.not_run = "personalize: the peers are not adapted nor scored after the calibration walk";
+  std::vector<Job> jobs;
+  for (std::size_t t = 0; t < data.trials.size(); ++t) {
+    Dataset walk;
+    try {
+      walk.trials.push_back(trial_head(data.trials[t], cfg.calibration_walk_s));
+      auto adapted = std::make_shared<const GaitModel>(adapt_model(generic, base, walk, cfg.adaptation));
+      jobs.push_back({t, -1, adapted, std::make_shared<const GaitModel>(adapted->mean_only()), nullptr});
+    } catch (const AdaptationError& e) {
+      res.trials[t].failure = std::string("adaptation: ") + e.what();
+      ++res.data_excluded["trials_adaptation_failed"];
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!jobs.empty()) run_jobs(data, jobs, run_cfg, res);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -15,13 +15,18 @@
 #include <vector>
 
 #include "data/trial_io.hpp"
+#include "gait/adaptation.hpp"
 #include "gait/training.hpp"
+#include "validation/calibration.hpp"
+#include "validation/peers/peer_validation.hpp"
 #include "validation/trial_runner.hpp"
 
 namespace gaitcast::validation {
 
-enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2 };
-const char* to_string(Protocol p);                 ///< "loso", "fixed-model", "lodo" (lodo.hpp)
+/// Personalize: per trial, the generic model adapted (docs/method.md G40) from the trial's first
+/// calibration_walk_s, scored on the rest only.
+enum class Protocol : std::uint8_t { Loso = 0, FixedModel = 1, Lodo = 2, Personalize = 3 };
+const char* to_string(Protocol p);  ///< "loso", "fixed-model", "lodo" (lodo.hpp), "personalize"
 Protocol parse_protocol(const std::string& text);  ///< throws std::invalid_argument
 
 struct ValidationConfig {
@@ -31,6 +36,14 @@ struct ValidationConfig {
   int jobs = 1;                     ///< worker threads; 1..64
   std::string figure_trial;         ///< trial name for Figs. 4-5; empty = the longest trial
   ProgressFn progress;              ///< called from any thread (serialized); may be empty
+  /// G10: each fold's model is calibrated by cross-validation over its own training subjects
+  /// (nested: the held-out subject or data set is never used). folds = 0 leaves them uncalibrated.
+  CalibrationConfig calibration;
+  PeerValidationConfig peers;       ///< the peer baselines (timer, adaptive oscillators), fitted on the training folds
+  /// Personalize: seconds at the start of each trial that adapt the model (and are not scored;
+  /// run.calibration_walk_s). Fixed model: > 0 scores the same part only, for a like-for-like generic run.
+  double calibration_walk_s = 0.0;
+  AdaptationConfig adaptation;      ///< personalize: the G40 update
 };
 
 /// One LOSO fold: trial indices into the dataset. Invariant: no training trial belongs to
@@ -40,6 +53,7 @@ struct Fold {
   std::vector<std::size_t> train, test;
   /// Files the fold's model was trained on (its provenance), filled by run_loso.
   std::vector<std::string> training_files;
+  UncertaintyCalibration calibration;  ///< of the fold's model (G10)
 };
 
 struct TrialInfo {
@@ -56,6 +70,7 @@ struct ValidationResult {
   Protocol protocol = Protocol::Loso;
   ValidationConfig config;  ///< as used (progress cleared)
   std::string model_path;   ///< fixed-model: the model file
+  UncertaintyCalibration model_calibration;  ///< fixed-model / lodo: the model's factors (G10)
   std::vector<TrialInfo> trials;
   std::vector<Fold> folds;
   int subjects = 0, strides = 0;
@@ -67,6 +82,7 @@ struct ValidationResult {
   int figure_trial = -1;
   int latent_modes = 0;
   double wall_s = 0;
+  PeerResults peers;  ///< the peer baselines, scored like the latent model
 };
 
 /// One fold per subject (sorted by id); each test set holds that subject's trials, each training
@@ -75,9 +91,18 @@ std::vector<Fold> make_loso_folds(const Dataset& data);
 /// The trials at `indices`, with a report listing just those files.
 Dataset subset(const Dataset& data, const std::vector<std::size_t>& indices);
 
+/// `model` with the factors of calibrate_uncertainty() over `train` (G10), or unchanged when
+/// cfg.calibration.folds is 0 or calibration is not possible (fewer than 2 subjects).
+GaitModel calibrated(const GaitModel& model, const Dataset& train, const ValidationConfig& cfg);
+
 /// Throw std::invalid_argument on a bad config (naming the field).
 ValidationResult run_loso(const Dataset& data, const ValidationConfig& cfg);
 ValidationResult run_fixed_model(const Dataset& data, std::shared_ptr<const GaitModel> model,
                                  const ValidationConfig& cfg);
+/// Per trial: `generic` adapted from its first cfg.calibration_walk_s (angles and events), run over
+/// the whole trial, scored after calibration; the baseline is the adapted model's mean. A trial
+/// whose calibration part cannot adapt the model is counted as failed with the reason.
+ValidationResult run_personalized(const Dataset& data, const GaitModel& generic, const BaseModelInfo& base,
+                                  const ValidationConfig& cfg);
 
 }  // namespace gaitcast::validation

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "data/sha256.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
 #include "data/event_sensor_sim.hpp"
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 using namespace gaitcast::validation;
 
 struct ValidateOpts {
-  std::vector<std::string> data;
+  std::vector<std::string> data, peer_train_data;
   std::string protocol, model, out, input = "causal", formulation = "condensed", event_rule = "grace";
   std::string figure_trial;
   int jobs = 1;
@@ -36,7 +37,9 @@ struct ValidateOpts {
   std::string event_sensor;
   double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
   std::uint64_t sensor_seed = 1;
-  bool no_plots = false;
+  int calibration_folds = validation::CalibrationConfig{}.folds;
+  bool no_plots = false, no_peers = false;
+  double calibration_walk_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
 };
 
 /// Runs the figure script that CMake copies next to this binary; never fails the command.
@@ -88,6 +91,16 @@ void print_summary(const nlohmann::json& m) {
   std::printf("phase RMSE %.2f %%; coverage angle %.3f velocity %.3f events %.3f; step p50 %.0f us p99 %.0f us\n",
               f(m["phase_rmse_pct"]), f(m["interval_coverage_95"]["angle"]), f(m["interval_coverage_95"]["velocity"]),
               f(m["interval_coverage_95"]["events"]), f(m["step_time_us"]["p50"]), f(m["step_time_us"]["p99"]));
+  const nlohmann::json& p = m["peers"];
+  if (p.contains("not_run")) std::printf("peers: not run (%s)\n", p["not_run"].get<std::string>().c_str());
+  for (const char* name : {"timer", "adaptive_oscillator"}) {
+    if (!p.contains(name)) continue;
+    const nlohmann::json& q = p[name];
+    const nlohmann::json ic = q["events"].contains("IC") ? q["events"]["IC"] : nlohmann::json::object();
+    std::printf("peer %s: phase RMSE %.2f %%, IC median %.1f ms IQR %.1f ms n %d, %lld instants without prediction\n",
+                name, f(q["phase_rmse_pct"]), f(ic.value("median_ms", nlohmann::json())), f(ic.value("iqr_ms", nlohmann::json())),
+                ic.value("n", 0), static_cast<long long>(q["instants_without_prediction"].get<std::int64_t>()));
+  }
 }
 
 int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::chrono::steady_clock::time_point t0) {
@@ -116,13 +129,15 @@ int run_lodo_command(const ValidateOpts& o, const ValidationConfig& cfg, std::ch
 }  // namespace
 
 Command add_validate(CLI::App& app) {
-  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO or fixed model) on recorded trials");
+  auto* sub = app.add_subcommand("validate", "Reproduce the paper's evaluation (LOSO, fixed model, or personalized) on recorded trials");
   auto o = std::make_shared<ValidateOpts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
   sub->add_option("--out", o->out, "Output folder (metrics.json, report.md, CSVs, PNGs)")->required();
-  sub->add_option("--protocol", o->protocol, "loso, fixed-model or lodo (leave one data folder out; default: fixed-model with --model, else loso)")
-      ->check(CLI::IsMember({"loso", "fixed-model", "lodo"}));
-  sub->add_option("--model", o->model, "Model file for the fixed-model protocol");
+  sub->add_option("--protocol", o->protocol,
+                  "loso, fixed-model, lodo (leave one data folder out) or personalize (default: fixed-model with "
+                  "--model, else loso)")
+      ->check(CLI::IsMember({"loso", "fixed-model", "lodo", "personalize"}));
+  sub->add_option("--model", o->model, "Model file for the fixed-model and personalize protocols (the generic one)");
   sub->add_option("--jobs", o->jobs, "Worker threads (trials run in parallel)")->check(CLI::Range(1, 64))->capture_default_str();
   sub->add_option("--input", o->input, "Estimator input: causal (online differentiator) or zero-lag (filtfilt)")
       ->check(CLI::IsMember({"causal", "zero-lag"}))->capture_default_str();
@@ -140,6 +155,13 @@ Command add_validate(CLI::App& app) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--figure-trial", o->figure_trial, "Trial shown in Figs. 4-5 (default: the longest)");
   sub->add_flag("--no-plots", o->no_plots, "Do not run the figure script");
+  sub->add_option("--calibration-folds", o->calibration_folds,
+                  "loso/lodo: calibrate each fold's uncertainty by cross-validation over its training subjects (0 = off)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  sub->add_flag("--no-peers", o->no_peers, "Do not run the peer baselines (timer, adaptive oscillators)");
+  sub->add_option("--peer-train-data", o->peer_train_data,
+                  "fixed-model: folder(s) of trials to fit the peers on (normally the model's training data)")
+      ->expected(1, -1);
   sub->add_option("--event-sensor", o->event_sensor,
                   "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
   sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
@@ -151,21 +173,34 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--event-sensor-false-rate-hz", o->sensor_false_hz, "Foot sensor: false reports per second and leg")
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   sub->add_option("--event-sensor-seed", o->sensor_seed, "Foot sensor: random seed")->capture_default_str();
+  sub->add_option("--calibration-s", o->calibration_walk_s,
+                  "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  sub->add_option("--prior-strides", o->prior_strides, "personalize: n0 of docs/method.md G40")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Protocol protocol = o->protocol.empty() ? (o->model.empty() ? Protocol::Loso : Protocol::FixedModel)
                                                   : parse_protocol(o->protocol);
-    if (protocol == Protocol::FixedModel && o->model.empty())
-      throw std::invalid_argument("validate: --protocol fixed-model needs --model MODEL.json");
-    if (protocol != Protocol::FixedModel && !o->model.empty())
-      throw std::invalid_argument("validate: --model is only for --protocol fixed-model (loso and lodo train their own)");
+    const bool needs_model = protocol == Protocol::FixedModel || protocol == Protocol::Personalize;
+    if (needs_model && o->model.empty())
+      throw std::invalid_argument(std::string("validate: --protocol ") + to_string(protocol) + " needs --model MODEL.json");
+    if (protocol != Protocol::FixedModel && !o->peer_train_data.empty())
+      throw std::invalid_argument("validate: --peer-train-data is only for --protocol fixed-model (loso and lodo fit the peers on their training sets)");
+    if (!needs_model && !o->model.empty())
+      throw std::invalid_argument("validate: --model is only for --protocol fixed-model and personalize (loso and lodo train their own)");
     if (protocol == Protocol::Lodo && o->data.size() < 2)
       throw std::invalid_argument("validate: --protocol lodo needs at least two --data folders (one data set each)");
+    if (protocol == Protocol::Personalize && !(o->calibration_walk_s > 0.0))
+      throw std::invalid_argument("validate: --protocol personalize needs --calibration-s SECONDS > 0");
+    if (!needs_model && o->calibration_walk_s > 0.0)
+      throw std::invalid_argument("validate: --calibration-s is for the fixed-model and personalize protocols");
 
     ValidationConfig cfg;
     cfg.jobs = o->jobs;
     cfg.baseline_q_factor = o->baseline_q_factor;
     cfg.figure_trial = o->figure_trial;
+    cfg.peers.enabled = !o->no_peers;
     cfg.training.modes = o->modes;
     cfg.run.input = parse_input_mode(o->input);
     cfg.run.diff_cutoff_hz = o->diff_cutoff_hz;
@@ -177,6 +212,7 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.q_x *= o->q_scale;
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
+    cfg.calibration.folds = o->calibration_folds;
     if (!o->event_sensor.empty()) {
       EventSensorConfig& es = cfg.run.event_sensor;
       es.events = parse_event_kinds(o->event_sensor);
@@ -190,6 +226,8 @@ Command add_validate(CLI::App& app) {
                    to_string(es.events).c_str(), o->sensor_delay_ms, o->sensor_jitter_ms, es.miss, es.false_rate_hz);
     }
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
+    cfg.calibration_walk_s = o->calibration_walk_s;
+    cfg.adaptation.prior_strides = o->prior_strides;
     const EstimatorConfig& e = cfg.run.estimator;
     std::fprintf(stderr,
                  "[validate] protocol %s, input %s (diff cutoff %.1f Hz), MHE %s N=%d, q_v %.3g q_s %.3g q_x %.3g, "
@@ -197,16 +235,22 @@ Command add_validate(CLI::App& app) {
                  to_string(protocol), o->input.c_str(), cfg.run.diff_cutoff_hz, to_string(e.formulation), e.window, e.q_v,
                  e.q_s, e.q_x, e.adapt_q_factor, cfg.baseline_q_factor, o->event_rule.c_str(), cfg.jobs);
 
+    std::fprintf(stderr, "[validate] peer baselines: %s\n", cfg.peers.enabled ? "timer, adaptive_oscillator" : "off (--no-peers)");
     if (protocol == Protocol::Lodo) return run_lodo_command(*o, cfg, t0);
     const Dataset data = load_dataset(o->data);
     std::fprintf(stderr, "[validate] %s\n", data.report.summary().c_str());
+    if (!o->peer_train_data.empty() && cfg.peers.enabled) {
+      cfg.peers.fixed_model_training = std::make_shared<const Dataset>(load_dataset(o->peer_train_data));
+      std::fprintf(stderr, "[validate] peer training data: %s\n", cfg.peers.fixed_model_training->report.summary().c_str());
+    }
     ValidationResult res;
     if (protocol == Protocol::Loso) {
       res = run_loso(data, cfg);
     } else {
       auto model = std::make_shared<const GaitModel>(load_model(o->model));
       std::fprintf(stderr, "[validate] model %s: m = %d, K = %d\n", o->model.c_str(), model->modes(), model->harmonics());
-      res = run_fixed_model(data, model, cfg);
+      res = protocol == Protocol::Personalize ? run_personalized(data, *model, {o->model, sha256_file(o->model)}, cfg)
+                                              : run_fixed_model(data, model, cfg);
       res.model_path = o->model;
     }
     write_outputs(res, o->out);
