@@ -23,6 +23,9 @@ static_assert(extent_of<decltype(std::declval<msg::GaitState&>().angle_rad())>()
 static_assert(extent_of<decltype(std::declval<msg::HorizonReply&>().angle_valid())>() == msg::JOINT_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::GaitState&>().event_phase_offset())>() ==
               msg::LEG_COUNT * msg::EVENT_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::GaitState&>().sensed_event_age_s())>() ==
+              msg::LEG_COUNT * msg::EVENT_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::GaitState&>().sensed_stride_s())>() == msg::LEG_COUNT);
 // The covariance bound is the upper triangle of the largest state, n = MAX_MODES + 3.
 static_assert(msg::MAX_COVARIANCE == (msg::MAX_MODES + 3) * (msg::MAX_MODES + 4) / 2);
 

@@ -16,6 +16,14 @@ bool all_finite(const Seq& s) {
 }
 
 template <class Seq>
+bool nan_or_within(const Seq& s, double lo, double hi) {
+  for (double x : s) {
+    if (!std::isnan(x) && !(x >= lo && x <= hi)) return false;
+  }
+  return true;
+}
+
+template <class Seq>
 bool all_within(const Seq& s, double limit) {
   for (double x : s) {
     if (!(std::fabs(x) <= limit)) return false;
@@ -34,6 +42,9 @@ constexpr double kMaxCovariance = 1e6;    // |P_ij|; the prior of a latent is 1
 constexpr double kMaxPhase = 1e9;         // s_l grows by v per second: ~30 years of walking
 constexpr double kMaxVarianceScale = 1e6;
 constexpr double kMaxEventOffset = 0.5;   // cycles; G9 bounds them by timing_max_cycles <= 0.3
+// G11 sensed timing: NaN means "not known yet"; finite values must be a possible walk.
+constexpr double kMaxEventAgeS = 1e6;
+constexpr double kMinSensedStrideS = 0.1, kMaxSensedStrideS = 20.0;  // as kMaxStrideHz / kMinStrideHz
 }  // namespace
 
 std::uint8_t to_mask(const std::array<bool, 6>& flags) {
@@ -161,10 +172,18 @@ void to_msg(const GaitEstimate& est, const Vector6& angle_rad, std::uint8_t angl
   out.after_gap(est.after_gap);
   out.bridging_gap(meta.bridging_gap);
   out.sensed_events_used(est.sensed_events_used);
-  for (int leg = 0; leg < kLegs; ++leg)
-    for (int e = 0; e < kEvents; ++e)
-      out.event_phase_offset()[static_cast<std::size_t>(leg * kEvents + e)] =
-          est.event_phase_offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    const SensedTiming& st = est.sensed_timing[l];
+    for (int e = 0; e < kEvents; ++e) {
+      const auto k = static_cast<std::size_t>(leg * kEvents + e);
+      out.event_phase_offset()[k] = est.event_phase_offset[l][static_cast<std::size_t>(e)];
+      // G11 relative to the state's own time, so a receiver needs no clock origin.
+      out.sensed_event_age_s()[k] = est.t_s - st.last_s[static_cast<std::size_t>(e)];  // NaN stays NaN
+    }
+    out.sensed_stride_s()[l] = st.stride_s;
+    out.sensed_stride_std_s()[l] = st.stride_std_s;
+  }
 }
 
 std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate& est,
@@ -189,7 +208,9 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
       !(std::fabs(m.phase_offset()) <= kMaxPhase) || !all_within(m.x_star(), kMaxLatent) ||
       !all_within(m.covariance(), kMaxCovariance) ||
       !(m.variance_scale() >= 0.0 && m.variance_scale() <= kMaxVarianceScale) ||
-      !all_within(m.event_phase_offset(), kMaxEventOffset)) {
+      !all_within(m.event_phase_offset(), kMaxEventOffset) || !nan_or_within(m.sensed_event_age_s(), -1.0, kMaxEventAgeS) ||
+      !nan_or_within(m.sensed_stride_s(), kMinSensedStrideS, kMaxSensedStrideS) ||
+      !nan_or_within(m.sensed_stride_std_s(), 0.0, kMaxSensedStrideS)) {
     return Reason::kImplausible;
   }
   est.x.resize(n);
@@ -221,10 +242,16 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
   // G9: the predictor adds the subject's event timing; without it the prediction service's
   // event times would differ from the estimator's.
   est.sensed_events_used = m.sensed_events_used();
-  for (int leg = 0; leg < kLegs; ++leg)
-    for (int e = 0; e < kEvents; ++e)
-      est.event_phase_offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)] =
-          m.event_phase_offset()[static_cast<std::size_t>(leg * kEvents + e)];
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const auto l = static_cast<std::size_t>(leg);
+    for (int e = 0; e < kEvents; ++e) {
+      const auto k = static_cast<std::size_t>(leg * kEvents + e);
+      est.event_phase_offset[l][static_cast<std::size_t>(e)] = m.event_phase_offset()[k];
+      est.sensed_timing[l].last_s[static_cast<std::size_t>(e)] = -m.sensed_event_age_s()[k];  // est.t_s = 0
+    }
+    est.sensed_timing[l].stride_s = m.sensed_stride_s()[l];
+    est.sensed_timing[l].stride_std_s = m.sensed_stride_std_s()[l];
+  }
   angle_valid = to_mask(m.angle_valid());
   for (int c = 0; c < kChannels; ++c) angle_rad(c) = m.angle_rad()[static_cast<std::size_t>(c)];
   return std::nullopt;

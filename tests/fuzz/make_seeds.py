@@ -84,7 +84,8 @@ def joint_state(stamp_ns, vel, valid=(1,) * 6):
     return c.payload()
 
 
-def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, -0.02, 0.03, 0.0, 0.01, 0.0, -0.01)):
+def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, -0.02, 0.03, 0.0, 0.01, 0.0, -0.01),
+               ages=(0.4, float("nan"), float("nan"), 0.9, float("nan"),) + (float("nan"),) * 3):
     n = modes + 3
     c = Cdr()
     c.string("s01")
@@ -119,6 +120,9 @@ def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, 
     c.put("5B", 1 if locked else 0, 0, 0, 0, 0)  # locked diverged reinitialized after_gap bridging_gap
     c.put("Q", 12)                       # sensed_events_used
     c.put("8d", *offsets)                # event_phase_offset [leg * 4 + event]
+    c.put("8d", *ages)                   # sensed_event_age_s (NaN = none)
+    c.put("2d", 1.05, float("nan"))      # sensed_stride_s
+    c.put("2d", 0.02, float("nan"))      # sensed_stride_std_s
     return c.payload()
 
 
