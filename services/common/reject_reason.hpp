@@ -34,7 +34,7 @@ enum class Reason : std::uint8_t {
   /// without that channel (velocity and angle masked) until its angle changes again.
   kFrozenChannel,
   // Sensed gait events (gaitcast/sensed_events), refused before the subject's estimator sees them:
-  kEventMalformed,       ///< undeserializable, or a leg/event value outside the IDL enums
+  kEventMalformed,       ///< undeserializable, refused by the reader's resource limits, or a leg/event outside the IDL enums
   kEventUnknownSubject,  ///< no JointState seen from that subject (or forgotten): no clock to place it on
   kEventClockMismatch,   ///< stamp further than sensed_events.clock_window_s from the subject's newest JointState (G30)
   // ... and the estimator's verdicts other than accepted (core EventVerdict, G8), "event_<verdict>":
