@@ -190,7 +190,8 @@ set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
 # The demo itself, short (synthetic data, 10 s walk, domain 171): exit 0 only when the controller
 # got events and replies and deploy/demo-summary found the data consistent with the truth.
 set(demo_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo
-             GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=171 ${deploy_env})
+             GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=171
+             GAITCAST_DEMO_CALIBRATION_FOLDS=2 ${deploy_env})
 add_test(NAME deploy_demo COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
 set_tests_properties(deploy_demo PROPERTIES TIMEOUT 90 LABELS "deploy;dds;services"
                      ENVIRONMENT "${demo_env}")
@@ -198,6 +199,7 @@ set_tests_properties(deploy_demo PROPERTIES TIMEOUT 90 LABELS "deploy;dds;servic
 # The same under DDS Security (test PKI, every service its own identity, domain 178).
 set(demo_secure_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo-secure
                     GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=178
+                    GAITCAST_DEMO_CALIBRATION_FOLDS=0
                     GAITCAST_DEMO_PROFILE=secure GAITCAST_DEMO_PKI=${deploy_out}/test-pki ${deploy_env})
 add_test(NAME deploy_demo_secure COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
 set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED test_pki

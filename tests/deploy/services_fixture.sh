@@ -13,7 +13,7 @@ mkdir -p "$out"
 "$gaitcast" synth --subjects 6 --duration 40 --seed 11 --out "$out/train" >"$out/synth.log"
 "$gaitcast" synth --subjects 1 --duration 20 --seed 12 --out "$out/walk" >>"$out/synth.log"
 "$gaitcast" synth --subjects 1 --duration 6 --seed 13 --noise-deg 0 --out "$out/rec" >>"$out/synth.log"
-"$gaitcast" train --data "$out/train" --out "$out/model.json" >"$out/train.log" 2>&1 \
+"$gaitcast" train --calibration-folds 0 --data "$out/train" --out "$out/model.json" >"$out/train.log" 2>&1 \
   || { cat "$out/train.log"; exit 1; }
 tail -n 1 "$out/train.log"
 for f in model.json walk/synth01_walk.csv walk/synth01_walk_events.csv rec/synth01_walk.csv; do

@@ -3,11 +3,13 @@
 # 7's reliability tests), one per TEST (system_support.hpp lists them).
 # A small model is trained once per build (fixture system_model) from synthetic subjects.
 # The fixture also trains the same subjects walking at 0.8, 1, 1.25 and 1.5 times their
-# preferred speed (model-speeds), for the speed-change fault test.
+# preferred speed (model-speeds), for the speed-change fault test. Both without the uncertainty
+# calibration (G10, tested in test_calibration): no service test depends on its factors, and its
+# cross-validation made the fixture outlast its timeout under TSan.
 set(system_model_dir ${CMAKE_CURRENT_BINARY_DIR}/model)
 set(system_model_speeds_dir ${CMAKE_CURRENT_BINARY_DIR}/model-speeds)
 add_test(NAME system_model
-  COMMAND sh -c "rm -rf '${system_model_dir}' '${system_model_speeds_dir}' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --out '${system_model_dir}' >/dev/null && '$<TARGET_FILE:gaitcast>' train --data '${system_model_dir}' --out '${system_model_dir}/model.json' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --speeds 0.8,1,1.25,1.5 --out '${system_model_speeds_dir}' >/dev/null 2>&1 && '$<TARGET_FILE:gaitcast>' train --data '${system_model_speeds_dir}' --out '${system_model_speeds_dir}/model.json'")
+  COMMAND sh -c "rm -rf '${system_model_dir}' '${system_model_speeds_dir}' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --out '${system_model_dir}' >/dev/null && '$<TARGET_FILE:gaitcast>' train --calibration-folds 0 --data '${system_model_dir}' --out '${system_model_dir}/model.json' && '$<TARGET_FILE:gaitcast>' synth --subjects 8 --duration 60 --seed 3 --speeds 0.8,1,1.25,1.5 --out '${system_model_speeds_dir}' >/dev/null 2>&1 && '$<TARGET_FILE:gaitcast>' train --calibration-folds 0 --data '${system_model_speeds_dir}' --out '${system_model_speeds_dir}/model.json'")
 set_tests_properties(system_model PROPERTIES FIXTURES_SETUP system_model TIMEOUT 60 LABELS system)
 
 add_library(gaitcast_system_support STATIC process.cpp system_support.cpp joint_injector.cpp)
