@@ -188,10 +188,12 @@ set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
                      ENVIRONMENT "${deploy_env}")
 
 # The demo itself, short (synthetic data, 10 s walk, domain 171): exit 0 only when the controller
-# got events and replies and deploy/demo-summary found the data consistent with the truth.
+# got events and replies and deploy/demo-summary found the data consistent with the truth. Its
+# model is trained without the uncertainty calibration (tested in test_calibration): under ASan
+# even 2 folds made training take 70 s of the test's 90.
 set(demo_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo
              GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=171
-             GAITCAST_DEMO_CALIBRATION_FOLDS=2 ${deploy_env})
+             GAITCAST_DEMO_CALIBRATION_FOLDS=0 ${deploy_env})
 add_test(NAME deploy_demo COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
 set_tests_properties(deploy_demo PROPERTIES TIMEOUT 90 LABELS "deploy;dds;services"
                      ENVIRONMENT "${demo_env}")
