@@ -127,7 +127,7 @@ void fuse_sensed_timing(const SensedTiming& st, GaitEvent ev, double t_now, Even
   }
   const double last = st.last_s[k];
   const double T = st.stride_s;
-  if (!std::isfinite(last) || !std::isfinite(T) || !(T > 0.0) || !(et.std_s > 0.0)) return;
+  if (!std::isfinite(last) || !std::isfinite(T) || !(T > 0.0) || !(st.stride_std_s > 0.0) || !(et.std_s > 0.0)) return;
   const double n = std::max(1.0, std::round((et.at_s - last) / T));
   const double t_timer = last + n * T;
   if (std::abs(t_timer - et.at_s) > 0.25 * T) return;  // not the same event: keep the model's

@@ -43,6 +43,7 @@ void validate(const SensedEventConfig& c) {
   require(c.timing_rate >= 0.0 && c.timing_rate <= 1.0, "timing_rate", c.timing_rate, "[0, 1]");
   require(c.timing_max_cycles >= 0.0 && c.timing_max_cycles <= 0.3, "timing_max_cycles", c.timing_max_cycles,
           "[0, 0.3]");
+  require(c.sensor_sd_s >= 0.0 && c.sensor_sd_s <= 0.05, "sensor_sd_s", c.sensor_sd_s, "[0, 0.05]");
 }
 
 EventVerdict SensedEventTracker::screen(const EventObservation& ev, double newest_t_s, double v) const {
@@ -145,8 +146,14 @@ SensedTiming SensedEventTracker::timing(Leg leg) const {
   for (std::size_t k = 0; k < t.forecast_bias_s.size(); ++k) {
     const ForecastErrors& e = forecast_err_[l][k];
     if (e.n < kForecastMinErrors) continue;
-    t.forecast_bias_s[k] = e.mean;
-    t.forecast_sd_s[k] = std::sqrt(std::max(0.0, e.mean_sq - e.mean * e.mean));
+    const double sd = std::sqrt(std::max(0.0, e.mean_sq - e.mean * e.mean));
+    // G13 shrinkage: the mean of n_eff errors is uncertain by sd^2 / n_eff; a bias within that
+    // (a model that already fits, a jittery sensor) is mostly noise and is pulled toward 0.
+    const double n_eff = std::min(static_cast<double>(e.n), (2.0 - cfg_.timing_rate) / cfg_.timing_rate);
+    const double b2 = e.mean * e.mean, se2 = sd * sd / n_eff;
+    t.forecast_bias_s[k] = b2 + se2 > 0.0 ? e.mean * b2 / (b2 + se2) : 0.0;
+    // G13: the sensed stamp's own noise is in every error, not in the model's forecast.
+    t.forecast_sd_s[k] = std::sqrt(std::max(0.0, sd * sd - cfg_.sensor_sd_s * cfg_.sensor_sd_s));
   }
   const int n = intervals_[l];
   if (n == 0) return t;

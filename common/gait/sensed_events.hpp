@@ -60,6 +60,9 @@ struct SensedEventConfig {
   double stride_cv = 0.03;     ///< G8: stride-to-stride variation of the stride frequency
   double timing_rate = 0.2;    ///< G9: weight of each sensed event in its timing offset
   double timing_max_cycles = 0.12;  ///< G9: bound of the adapted timing offsets
+  /// G13: the sensor's own timing precision (sd, s; a foot switch sampled at 100-200 Hz with
+  /// debounce), part of every observed forecast error but not of the model's.
+  double sensor_sd_s = 0.005;
 };
 /// Throws std::invalid_argument naming the field.
 void validate(const SensedEventConfig& cfg);

@@ -23,6 +23,16 @@ bool nan_or_within(const Seq& s, double lo, double hi) {
   return true;
 }
 
+// The estimator publishes a sensed stride and its spread together, and a forecast bias with its
+// spread (SensedTiming); one without the other would make G11/G13 NaN.
+template <class Seq>
+bool both_or_neither(const Seq& a, const Seq& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::isnan(a[i]) != std::isnan(b[i])) return false;
+  }
+  return true;
+}
+
 template <class Seq>
 bool all_within(const Seq& s, double limit) {
   for (double x : s) {
@@ -45,6 +55,8 @@ constexpr double kMaxEventOffset = 0.5;   // cycles; G9 bounds them by timing_ma
 // G11 sensed timing: NaN means "not known yet"; finite values must be a possible walk.
 constexpr double kMaxEventAgeS = 1e6;
 constexpr double kMinSensedStrideS = 0.1, kMaxSensedStrideS = 20.0;  // as kMaxStrideHz / kMinStrideHz
+// G13 forecast errors: only errors within 0.5 kForecastLeadS of a forecast are counted.
+constexpr double kMaxForecastErrorS = 1.0;
 }  // namespace
 
 std::uint8_t to_mask(const std::array<bool, 6>& flags) {
@@ -183,6 +195,11 @@ void to_msg(const GaitEstimate& est, const Vector6& angle_rad, std::uint8_t angl
     }
     out.sensed_stride_s()[l] = st.stride_s;
     out.sensed_stride_std_s()[l] = st.stride_std_s;
+    for (int e = 0; e < kEvents; ++e) {
+      const auto k = static_cast<std::size_t>(leg * kEvents + e);
+      out.sensed_forecast_bias_s()[k] = st.forecast_bias_s[static_cast<std::size_t>(e)];
+      out.sensed_forecast_sd_s()[k] = st.forecast_sd_s[static_cast<std::size_t>(e)];
+    }
   }
 }
 
@@ -210,7 +227,11 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
       !(m.variance_scale() >= 0.0 && m.variance_scale() <= kMaxVarianceScale) ||
       !all_within(m.event_phase_offset(), kMaxEventOffset) || !nan_or_within(m.sensed_event_age_s(), -1.0, kMaxEventAgeS) ||
       !nan_or_within(m.sensed_stride_s(), kMinSensedStrideS, kMaxSensedStrideS) ||
-      !nan_or_within(m.sensed_stride_std_s(), 0.0, kMaxSensedStrideS)) {
+      !nan_or_within(m.sensed_stride_std_s(), 0.0, kMaxSensedStrideS) ||
+      !both_or_neither(m.sensed_stride_s(), m.sensed_stride_std_s()) ||
+      !nan_or_within(m.sensed_forecast_bias_s(), -kMaxForecastErrorS, kMaxForecastErrorS) ||
+      !nan_or_within(m.sensed_forecast_sd_s(), 0.0, kMaxForecastErrorS) ||
+      !both_or_neither(m.sensed_forecast_bias_s(), m.sensed_forecast_sd_s())) {
     return Reason::kImplausible;
   }
   est.x.resize(n);
@@ -248,6 +269,8 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
       const auto k = static_cast<std::size_t>(leg * kEvents + e);
       est.event_phase_offset[l][static_cast<std::size_t>(e)] = m.event_phase_offset()[k];
       est.sensed_timing[l].last_s[static_cast<std::size_t>(e)] = -m.sensed_event_age_s()[k];  // est.t_s = 0
+      est.sensed_timing[l].forecast_bias_s[static_cast<std::size_t>(e)] = m.sensed_forecast_bias_s()[k];  // G13
+      est.sensed_timing[l].forecast_sd_s[static_cast<std::size_t>(e)] = m.sensed_forecast_sd_s()[k];
     }
     est.sensed_timing[l].stride_s = m.sensed_stride_s()[l];
     est.sensed_timing[l].stride_std_s = m.sensed_stride_std_s()[l];

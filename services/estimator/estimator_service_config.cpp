@@ -82,6 +82,8 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
                "Same leg and kind sooner than this after the last: event_implausible (G8)");
   s.add_double("sensed_events.gate_sigmas", &e.gate_sigmas, 1e-3, 100.0, "std", "Innovation gate (G8): beyond it event_inconsistent");
   s.add_double("sensed_events.gate_min_cycles", &e.gate_min_cycles, 0.0, 0.5, "cycles", "The gate is never tighter than this (G8)");
+  s.add_double("sensed_events.sensor_sd_s", &e.sensor_sd_s, 0.0, 0.05, "s",
+               "The sensor's own timing precision (sd), removed from the model's forecast spread (G13)");
   s.add_double("sensed_events.stride_cv", &e.stride_cv, 1e-3, 1.0, "", "Stride-to-stride variation of v behind the event-interval measurement (G8)");
   s.add_double("sensed_events.timing_rate", &e.timing_rate, 0.0, 1.0, "", "Weight of each event in the subject's timing offset (G9)");
   s.add_double("sensed_events.timing_max_cycles", &e.timing_max_cycles, 0.0, 0.3, "cycles", "Bound of the timing offsets (G9)");

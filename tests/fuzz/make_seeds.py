@@ -10,8 +10,8 @@ import struct
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def write(target, name, data):
-    path = os.path.join(HERE, "corpus", target, name)
+def write(target, name, data, folder="corpus"):
+    path = os.path.join(HERE, folder, target, name)
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "wb") as f:
         f.write(data)
@@ -84,8 +84,13 @@ def joint_state(stamp_ns, vel, valid=(1,) * 6):
     return c.payload()
 
 
+NAN = float("nan")
+
+
 def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, -0.02, 0.03, 0.0, 0.01, 0.0, -0.01),
-               ages=(0.4, float("nan"), float("nan"), 0.9, float("nan"),) + (float("nan"),) * 3):
+               ages=(0.4, NAN, NAN, 0.9, NAN,) + (NAN,) * 3, stride=(1.05, NAN), stride_std=(0.02, NAN),
+               forecast_bias=(0.012, NAN, NAN, -0.02) + (NAN,) * 4,
+               forecast_sd=(0.015, NAN, NAN, 0.03) + (NAN,) * 4):
     n = modes + 3
     c = Cdr()
     c.string("s01")
@@ -121,8 +126,10 @@ def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, 
     c.put("Q", 12)                       # sensed_events_used
     c.put("8d", *offsets)                # event_phase_offset [leg * 4 + event]
     c.put("8d", *ages)                   # sensed_event_age_s (NaN = none)
-    c.put("2d", 1.05, float("nan"))      # sensed_stride_s
-    c.put("2d", 0.02, float("nan"))      # sensed_stride_std_s
+    c.put("2d", *stride)                 # sensed_stride_s
+    c.put("2d", *stride_std)             # sensed_stride_std_s
+    c.put("8d", *forecast_bias)          # sensed_forecast_bias_s [leg * 4 + event] (G13)
+    c.put("8d", *forecast_sd)            # sensed_forecast_sd_s
     return c.payload()
 
 
@@ -169,3 +176,10 @@ write("msg_conversions", "sensed_event", bytes([2]) + struct.pack("<q", 1_000_00
       sensed_event(1_020_000_000, leg=1, event=3, confidence=0.8))
 write("msg_conversions", "sensed_event_bad_enum", bytes([2]) + struct.pack("<q", 0) +
       sensed_event(-5, leg=9, event=0, confidence=float("nan")))
+# Past crashes, rewritten in the current wire layout (regressions/, replayed by fuzz_replay_*).
+# fuzz_msg_conversions (CI, stop 16): a sensed stride without its spread made the G11 fusion NaN.
+write("msg_conversions", "sensed_stride_without_spread_gait_state",
+      gait_input(gait_state(MODES, stride=(1.05, NAN), stride_std=(NAN, NAN)), horizon_request([0.2])),
+      folder="regressions")
+write("msg_conversions", "forecast_bias_without_spread_gait_state",
+      gait_input(gait_state(MODES, forecast_sd=(NAN,) * 8), horizon_request([0.2])), folder="regressions")

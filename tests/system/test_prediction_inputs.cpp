@@ -133,7 +133,8 @@ TEST_F(PredictionInputs, NonFiniteStatesAreRejected) {
 
 TEST_F(PredictionInputs, FiniteButImplausibleStatesAreRejected) {
   // Found by fuzz_msg_conversions: a 1e-300 Hz stride frequency or a 1e300 latent is finite, but
-  // the predictor's time to event (phase / v) and stamps in ns would overflow.
+  // the predictor's time to event (phase / v) and stamps in ns would overflow; a sensed stride
+  // without its spread made the event times NaN.
   start(205);
   msg::GaitState bad = good_state();
   bad.v_hz(1e-300);
@@ -144,7 +145,11 @@ TEST_F(PredictionInputs, FiniteButImplausibleStatesAreRejected) {
   bad = good_state();
   bad.covariance()[0] = 1e300;
   writer_->write(bad);
-  ASSERT_TRUE(reason_reaches("implausible", 3)) << prediction_->log();
+  bad = good_state();  // a sensed stride without its spread: the timer fusion (G11) would be NaN
+  bad.sensed_stride_s()[0] = 1.1;
+  bad.sensed_stride_std_s()[0] = std::numeric_limits<double>::quiet_NaN();
+  writer_->write(bad);
+  ASSERT_TRUE(reason_reaches("implausible", 4)) << prediction_->log();
   expect_still_serving();
 }
 

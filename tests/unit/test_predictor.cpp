@@ -160,6 +160,13 @@ TEST(Predictor, SensedTimingShiftsAndFusesEventTimes) {
   pred.predict_events(e, fused);
   EXPECT_NEAR(fused.legs[0][0].at_s, ic.at_s, 1e-12);
   EXPECT_NEAR(fused.legs[0][0].std_s, ic.std_s, 1e-12);
+  // A stride without its spread (fuzz_msg_conversions found it from a foreign GaitState): no
+  // fusion, never NaN.
+  st.last_s[0] = ic.at_s - 1.0 + 0.06;
+  st.stride_std_s = SensedTiming::kNoTime;
+  pred.predict_events(e, fused);
+  EXPECT_NEAR(fused.legs[0][0].at_s, ic.at_s, 1e-12);
+  EXPECT_NEAR(fused.legs[0][0].std_s, ic.std_s, 1e-12);
 }
 
 }  // namespace

@@ -155,5 +155,21 @@ TEST(SensedEvents, ForecastErrorsAndStrideIntervals) {
   EXPECT_TRUE(std::isnan(tr.timing(Leg::Left).forecast_bias_s[0]));
 }
 
+/// G13 shrinkage: a 2 ms bias under +-10 ms of sensor and model scatter is within its own
+/// standard error (4 ms over 6 errors) and mostly removed.
+TEST(SensedEvents, ABiasWithinItsStandardErrorIsShrunkTowardZero) {
+  SensedEventTracker tr(SensedEventConfig{});
+  for (int k = 0; k < 6; ++k) {
+    const double t_ic = 10.0 + k;
+    tr.note_forecast(Leg::Left, GaitEvent::IC, t_ic - 0.2, 0.2 + 0.002 + (k % 2 ? 0.010 : -0.010));
+    tr.accept({t_ic, Leg::Left, GaitEvent::IC}, 0.0, 1.0);
+  }
+  const SensedTiming t = tr.timing(Leg::Left);
+  EXPECT_GT(t.forecast_bias_s[0], 0.0);
+  EXPECT_LT(t.forecast_bias_s[0], 0.001);  // the raw mean is 0.002
+  // The spread is the model's: the sensor's own 5 ms (sensor_sd_s) is removed in quadrature.
+  EXPECT_NEAR(t.forecast_sd_s[0], std::sqrt(0.010 * 0.010 - 0.005 * 0.005), 0.001);
+}
+
 }  // namespace
 }  // namespace gaitcast
