@@ -66,6 +66,11 @@ class PredictionInputs : public ::testing::Test {
   bool reason_reaches(const std::string& reason, std::uint64_t count) {
     return wait_until([&] { return observer_->reason_count("prediction", reason) >= count; }, 5s);
   }
+  std::size_t events_with_seq(std::uint64_t seq) const {
+    std::size_t n = 0;
+    for (const auto& e : observer_->events("s1")) n += e.state_seq() == seq ? 1u : 0u;
+    return n;
+  }
   /// The service still answers with predictions from a fresh good state.
   void expect_still_serving() {
     ASSERT_TRUE(wait_until([&] {
@@ -113,9 +118,13 @@ TEST_F(PredictionInputs, WrongSequenceSizesAreRejected) {
   bad.covariance().resize(bad.covariance().size() - 1);
   writer_->write(bad);
   ASSERT_TRUE(reason_reaches("wrong_size", 2)) << prediction_->log();
-  const std::size_t events_before = observer_->events("s1").size();
-  std::this_thread::sleep_for(200ms);
-  EXPECT_EQ(observer_->events("s1").size(), events_before) << "no events from a rejected state";
+  // Events of one subject come in order from one writer: once the good state's event is here,
+  // any event of the two bad ones would be too.
+  const std::uint64_t bad_first = seq_ - 1, bad_last = seq_;
+  const msg::GaitState after = good_state();
+  writer_->write(after);
+  ASSERT_TRUE(wait_until([&] { return events_with_seq(after.seq()) == 1; }, 5s));
+  for (std::uint64_t q = bad_first; q <= bad_last; ++q) EXPECT_EQ(events_with_seq(q), 0u) << "an event from rejected state " << q;
   expect_still_serving();
 }
 
@@ -187,8 +196,6 @@ TEST_F(PredictionInputs, OversizedSequencesAreDroppedByTheReader) {
 
 TEST_F(PredictionInputs, DuplicateAndOlderStatesAreRejected) {
   start(198);
-  std::this_thread::sleep_for(100ms);
-  const std::size_t events_before = observer_->events("s1").size();
   const msg::GaitState first = good_state();
   const msg::GaitState second = good_state();
   writer_->write(first);
@@ -197,7 +204,13 @@ TEST_F(PredictionInputs, DuplicateAndOlderStatesAreRejected) {
   writer_->write(first);   // older
   ASSERT_TRUE(reason_reaches("duplicate", 1));
   ASSERT_TRUE(reason_reaches("out_of_order", 1));
-  EXPECT_EQ(observer_->events("s1").size(), events_before + 2);
+  // One event per accepted state; a third state's event, in order behind any from the rejected
+  // two, closes the window.
+  const msg::GaitState third = good_state();
+  writer_->write(third);
+  ASSERT_TRUE(wait_until([&] { return events_with_seq(third.seq()) == 1; }, 5s));
+  EXPECT_EQ(events_with_seq(first.seq()), 1u);
+  EXPECT_EQ(events_with_seq(second.seq()), 1u);
 }
 
 TEST_F(PredictionInputs, BadRequestsGetBadRequestRepliesAndAreCounted) {
@@ -229,9 +242,9 @@ TEST_F(PredictionInputs, StaleAndNotUsableEstimatesAreNeverAnsweredAsFresh) {
   start(200, {"--max-age", "0.2"});
   writer_->write(good_state());
   ASSERT_TRUE(wait_until([&] { auto r = observer_->ask("s1", {0.1}); return r && r->status() == msg::REPLY_OK; }, 5s));
-  std::this_thread::sleep_for(300ms);
-  auto r = observer_->ask("s1", {0.1});
-  ASSERT_TRUE(r);
+  // No new state: the estimate ages past --max-age and must then be answered as stale.
+  std::optional<msg::HorizonReply> r;
+  ASSERT_TRUE(wait_until([&] { r = observer_->ask("s1", {0.1}); return r && r->status() != msg::REPLY_OK; }, 5s));
   EXPECT_EQ(r->status(), msg::REPLY_ESTIMATE_STALE);
   EXPECT_TRUE(r->predictions().empty());
   EXPECT_GT(r->estimate_age_ns(), 200'000'000);

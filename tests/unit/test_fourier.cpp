@@ -55,13 +55,22 @@ TEST(Fourier, DerivativesAndIntegralMatchCentralDifferences) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 20; ++i) points.push_back(u(rng));
   const double h = 1e-5;
-  for (double s : points) {
-    for (int order = -1; order <= 2; ++order) {
+  // A bound on |f^(p)| from the coefficients: sum |c_k| (2 pi k)^p (index i is harmonic i % K + 1).
+  auto bound = [&](int p) {
+    double b = 0.0;
+    for (int i = 0; i < 2 * K; ++i) b += std::abs(c(i)) * std::pow(kTwoPi * (i % K + 1), p);
+    return b;
+  };
+  for (int order = -1; order <= 2; ++order) {
+    // The central difference's own error: h^2/6 |f^(order+3)| (truncation) plus the rounding of
+    // two values of f^(order) divided by 2h; a factor 4 of headroom. For the third derivative
+    // this is ~1e-7 relative; a wrong derivative (sign, factor, phase) is off by O(1).
+    const double tol = 4.0 * (h * h / 6.0 * bound(order + 3) + 4e-16 * bound(order) / h);
+    ASSERT_LT(tol, 1e-5 * bound(order + 1)) << "the check must be tight, order " << order;
+    for (double s : points) {
       const double numeric = (series(c, K, s + h, order) - series(c, K, s - h, order)) / (2 * h);
       const double analytic = series(c, K, s, order + 1);
-      const double scale = 1.0 + std::abs(analytic);
-      EXPECT_NEAR(numeric, analytic, 1e-5 * scale * std::pow(2 * M_PI * K, order + 1))
-          << "s=" << s << " order=" << order;
+      EXPECT_NEAR(numeric, analytic, tol) << "s=" << s << " order=" << order;
     }
   }
 }
