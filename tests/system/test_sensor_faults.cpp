@@ -328,7 +328,10 @@ TEST_F(SensorFaults, ASuddenSpeedChangeIsFollowed) {
   expect_finite_and_bounded();
   expect_tracking_before(400);
   const Flags f = flags_between(400, good_seq + 200);
-  EXPECT_GT(f.max_nis_window, 1.5) << "the change shows in the conformance statistic";
+  // Against the same walk's statistic just before the change (8-10 with the system model here,
+  // so a fixed threshold near 1 would pass without any change).
+  const Flags before = flags_between(330, 400);
+  EXPECT_GT(f.max_nis_window, 1.5 * before.max_nis_window) << "the change shows in the conformance statistic";
   report("speed_x1.25", recovery_after(good_seq), f);
 }
 
@@ -387,7 +390,10 @@ TEST_F(SensorFaults, ASpeedChangeWithinAModelTrainedOnSeveralSpeedsRelocks) {
   expect_finite_and_bounded();
   expect_tracking_before(400);
   const Flags f = flags_between(400, good_seq + 200);
-  EXPECT_GT(f.max_nis_window, 1.5) << "the change shows in the conformance statistic";
+  // Against the same walk's statistic just before the change (8-10 with the system model here,
+  // so a fixed threshold near 1 would pass without any change).
+  const Flags before = flags_between(330, 400);
+  EXPECT_GT(f.max_nis_window, 1.5 * before.max_nis_window) << "the change shows in the conformance statistic";
   report("speed_x1.5_multispeed_model", recovery_after(good_seq), f);
 }
 

@@ -272,6 +272,9 @@ TEST(EstimatorFaults, AOneSecondDropoutReinitializesAndRelocks) {
 }
 
 TEST(EstimatorFaults, ASuddenSpeedChangeIsFollowed) {
+  // The conformance statistic of the same walk without the change: the
+  // change must show well above it, not merely above a fixed number the baseline also exceeds.
+  const double baseline = run_fault("none", walk(), kFaultAt, kFaultAt + 0.01, pass_through()).max_nis_window;
   for (double ratio : {1.5, 0.6}) {
     SynthConfig c = walk();
     c.speed_step_at_s = kFaultAt;
@@ -280,7 +283,7 @@ TEST(EstimatorFaults, ASuddenSpeedChangeIsFollowed) {
     const Outcome o = run_fault(ratio > 1 ? "speed_up_x1.5" : "slow_down_x0.6", c, kFaultAt, kFaultAt + 0.3,
                                 pass_through());
     expect_common(o);
-    EXPECT_GT(o.max_nis_window, 1.5) << "the change shows in the conformance statistic";
+    EXPECT_GT(o.max_nis_window, 3.0 * baseline) << "the change shows in the conformance statistic";
   }
 }
 
