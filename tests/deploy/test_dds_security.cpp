@@ -128,7 +128,9 @@ class Security : public ::testing::Test {
   }
 };
 
-TEST_F(Security, LegitPairExchangesEncryptedSamples) {
+// Delivery between two authenticated identities; that the samples are encrypted on the wire is
+// deploy_secure_wire's check (captured packets, with an unsecured control run).
+TEST_F(Security, LegitPairExchangesSamples) {
   auto prediction = secure("prediction", 164);
   auto controller = secure("controller-1", 164);
   Topic<msg::GaitEventsPubSubType> wt(prediction->participant, kGaitEventsTopic);
@@ -268,13 +270,26 @@ TEST_F(Security, RestrictedClientCannotReadEvents) {
   auto monitor = secure("monitor", 168);
   Topic<msg::GaitEventsPubSubType> wt(prediction->participant, kGaitEventsTopic);
   Topic<msg::GaitEventsPubSubType> mt(monitor->participant, kGaitEventsTopic);
-  // Access control refuses the reader locally ("topic not found in allow rule")...
+  // Access control refuses the events reader locally ("topic not found in allow rule")...
   EXPECT_THROW(Reader<msg::GaitEventsPubSubType>(mt, StreamKind::kEstimate,
                                                  [](msg::GaitEvents&&, const fdds::SampleInfo&) {}),
                DdsError);
-  // ...and the writer side, which checks the remote permissions too, matches no one.
+  // ...while the same two identities, authenticated to each other, exchange what the monitor
+  // is granted (service_status): the refusal is the grant, not a failed handshake.
+  Topic<msg::ServiceStatusPubSubType> st_w(prediction->participant, kServiceStatusTopic);
+  Topic<msg::ServiceStatusPubSubType> st_r(monitor->participant, kServiceStatusTopic);
+  std::atomic<int> statuses{0};
+  Reader<msg::ServiceStatusPubSubType> status_in(st_r, StreamKind::kStatus,
+                                                 [&](msg::ServiceStatus&&, const fdds::SampleInfo&) { ++statuses; });
+  Writer<msg::ServiceStatusPubSubType> status_out(st_w, StreamKind::kStatus);
+  ASSERT_TRUE(status_out.wait_for_readers(1, 30s)) << "the monitor never matched the status writer";
+  msg::ServiceStatus st;
+  st.service("prediction");
+  st.instance("main");
+  ASSERT_EQ(status_out.write(st), WriteStatus::kOk);
+  EXPECT_TRUE(test::wait_until([&] { return statuses.load() >= 1; }, 10s));
+  // With discovery between them complete, the events writer has no reader to match.
   Writer<msg::GaitEventsPubSubType> writer(wt, StreamKind::kEstimate);
-  std::this_thread::sleep_for(2s);
   EXPECT_EQ(writer.matched_readers(), 0);
 }
 
