@@ -26,3 +26,8 @@ if(GAITCAST_BUILD_DDS)
                    ${CMAKE_CURRENT_BINARY_DIR}/config-reference.md)
 endif()
 add_subdirectory(bench)
+# CI's skip check (tests/ci/check_skips.py, .ci/run stage "skips") on hand-made reports.
+add_test(NAME ci_check_skips COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/test_check_skips.sh)
+set_tests_properties(ci_check_skips PROPERTIES TIMEOUT 30)
+add_test(NAME shellcheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/shellcheck.sh)
+set_tests_properties(shellcheck PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -14,6 +14,7 @@
 set -euo pipefail
 
 gaitcast="$1"
+# shellcheck disable=SC2034  # $2, the probe: the deploy tests share one argument list
 probe="$2"
 source_file="${GAITCAST_RECORD_SOURCE:-}"
 out="$3/record-test${source_file:+-services}"

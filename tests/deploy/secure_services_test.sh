@@ -21,13 +21,14 @@ secure_xml="$pki/profiles/secure.xml"
 [ -s "$model" ] && [ -s "$walk" ] || { echo "FAIL: fixture files missing (deploy_services_fixture)"; exit 1; }
 rm -rf "$out"; mkdir -p "$out"
 domain=177
-export GAITCAST_BUILD_DIR="$(cd "$bin/.." && pwd)" GAITCAST_DDS_DOMAIN=$domain
+GAITCAST_BUILD_DIR="$(cd "$bin/.." && pwd)"
+export GAITCAST_BUILD_DIR GAITCAST_DDS_DOMAIN=$domain
 unset GAITCAST_DDS_PROFILE ROS_DISCOVERY_SERVER
 export FASTRTPS_DEFAULT_PROFILES_FILE="$secure_xml"
 export GAITCAST_PROFILE_PREDICTION=gaitcast_secure_prediction
 export GAITCAST_PROFILE_ESTIMATOR=gaitcast_secure_estimator
 export GAITCAST_PROFILE_ENCODER_BRIDGE=gaitcast_secure_encoder-bridge
-run=("$launch" --run-dir "$out/run" --domain $domain)
+run=("$launch" --run-dir "$out/run" --domain "$domain")
 pids=()
 cleanup() {
   local p
