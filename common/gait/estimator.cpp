@@ -108,8 +108,9 @@ void GaitEstimator::reset() {
   sensed_.reset();  // a new subject: its event timings are unknown again (G9)
   est_ = GaitEstimate{};
   est_.x = Eigen::VectorXd::Zero(n_);
-  est_.x(kIdxV) = 1.0 / model_->stats().stride_time_mean_s;
-  est_.x(kIdxDs) = 0.5;
+  // The model's mean stride, inside the bounds: a configured v_max below it must hold from step 0.
+  est_.x(kIdxV) = std::clamp(1.0 / model_->stats().stride_time_mean_s, lower_(kIdxV), upper_(kIdxV));
+  est_.x(kIdxDs) = std::clamp(0.5, lower_(kIdxDs), upper_(kIdxDs));
   est_.P = Eigen::MatrixXd::Identity(n_, n_);
 }
 

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fastrtps/config.h>
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gaitcastPubSubTypes.h>
@@ -128,7 +130,8 @@ TEST(DeployProfiles, DiscoveryServerClientsNameTheServer) {
 }
 
 TEST(DeployProfiles, FastDds29DoesNotExpandPlaceholders) {
-  // Why deploy/profiles/render exists. If a newer Fast DDS expands ${VAR} itself, this skips.
+  // Why deploy/profiles/render exists: Fast DDS 2.9 takes ${VAR} literally (or refuses the
+  // template), and this fails if a 2.9 build ever expanded it. Another version may: it skips.
   ::setenv("GAITCAST_EXO_IP", "127.0.0.1", 1);
   ::setenv("GAITCAST_LABPC_IP", "127.0.0.1", 1);
   ParticipantPtr participant;
@@ -142,7 +145,11 @@ TEST(DeployProfiles, FastDds29DoesNotExpandPlaceholders) {
   ASSERT_NE(udp, nullptr);
   ASSERT_FALSE(udp->interfaceWhiteList.empty());
   if (udp->interfaceWhiteList.front() == "127.0.0.1") {
-    GTEST_SKIP() << "this Fast DDS expands ${VAR} in XML: rendering is optional here";
+#if FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR == 9
+    FAIL() << "Fast DDS " FASTRTPS_VERSION_STR " expanded ${VAR}: docs/dds-notes and deploy/profiles/render are wrong";
+#else
+    GTEST_SKIP() << "Fast DDS " FASTRTPS_VERSION_STR " expands ${VAR} in XML: rendering is optional here";
+#endif
   }
   EXPECT_EQ(udp->interfaceWhiteList.front(), "${GAITCAST_EXO_IP}");
 }

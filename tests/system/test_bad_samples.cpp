@@ -86,7 +86,9 @@ TEST_F(BadSamples, InfAngleMarkedValidIsRejectedButAnInvalidNanChannelIsNot) {
   injector_->publish(flagged);
   injector_->publish_good(20);
   ASSERT_TRUE(reason_reaches("non_finite", 1));
-  std::this_thread::sleep_for(1200ms);  // one more status period
+  // A status that has received all 62 samples (40 + 2 + 20) has counted every rejection among
+  // them: the flagged sample must not be one.
+  ASSERT_TRUE(observer_->wait_status("estimator", "main", [](const auto& s) { return s.received() >= 62; }, 5s));
   EXPECT_EQ(rejected(), 1u);
 }
 

@@ -34,14 +34,15 @@ WalkRun run_walk(int domain, double bridge_rate, const std::string& tag) {
   Observer observer(domain);
   auto prediction = launch.prediction();
   auto estimator = launch.estimator();
-  std::this_thread::sleep_for(300ms);
-  if (!prediction->running() || !estimator->running()) {
+  // Ready when their writers are discovered (a service that died never gets there).
+  if (!observer.wait_for_state_writer(10s) || !observer.wait_for_events_writer(10s) ||
+      !observer.wait_for_prediction_service(10s)) {
     ADD_FAILURE() << "a service did not start:\n" << prediction->log() << estimator->log();
     return run;
   }
-  EXPECT_TRUE(observer.wait_for_state_writer(10s)) << estimator->log();
-  EXPECT_TRUE(observer.wait_for_events_writer(10s)) << prediction->log();
-  EXPECT_TRUE(observer.wait_for_prediction_service(10s));
+  // Whether the prediction service has matched the estimator's writer is not visible from
+  // outside, and events from states it missed break the comparison (tried without: 2 of 5
+  // runs failed), so this one pause stays.
   std::this_thread::sleep_for(500ms);  // estimator <-> prediction discovery
   auto bridge = launch.bridge({"--rate", std::to_string(bridge_rate), "--duration", "6", "--set",
                                "bridge.wait_for_readers=1", "--set", "bridge.wait_timeout_s=10"});
@@ -51,6 +52,8 @@ WalkRun run_walk(int domain, double bridge_rate, const std::string& tag) {
     std::this_thread::sleep_for(150ms);
   }
   EXPECT_EQ(bridge->wait(5s), std::optional<int>(0)) << bridge->log();
+  // The last samples' states and events still in flight: the estimator keeps publishing
+  // bridging states after the walk, so there is no last message to wait for.
   std::this_thread::sleep_for(300ms);
   run.states = observer.states("synth01");
   run.events = observer.events("synth01");

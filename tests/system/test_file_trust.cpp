@@ -79,8 +79,10 @@ TEST_F(FileTrust, AWorldWritableModelIsRefusedByBothServicesThatLoadOne) {
   const std::string good = copy_model("model.json", 0644);
   auto args = domain_args();
   args.insert(args.end(), {"--model", good});
+  Observer observer(230);  // domain_args()' domain
   Process p("gaitcast-prediction", args, dir_ + "/good.log");
-  std::this_thread::sleep_for(1500ms);
+  // Started: it serves horizon requests (a refused model would have made it exit instead).
+  ASSERT_TRUE(observer.wait_for_prediction_service(10s)) << p.log();
   ASSERT_TRUE(p.running()) << p.log();
   p.signal(SIGTERM);
   EXPECT_EQ(p.wait(10s), std::optional<int>(0)) << p.log();

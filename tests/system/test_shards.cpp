@@ -24,7 +24,19 @@ TEST(Shards, TwoEstimatorsSplitTheSubjectsAndEachSubjectHasOneEstimator) {
   ASSERT_TRUE(observer.wait_for_events_writer(10s));
   auto bridge = launch.bridge({"--synthetic", "3", "--duration", "4", "--set", "bridge.wait_for_readers=2"});
   EXPECT_EQ(bridge->wait(20s), std::optional<int>(0)) << bridge->log();
-  std::this_thread::sleep_for(1200ms);  // a status period
+  // Each shard's status has counted at least the samples behind every state seen of its
+  // subjects (one state per sample taken): the final counts, without waiting a status period.
+  auto estimated = [&](std::initializer_list<const char*> ids) {
+    std::uint64_t n = 0;
+    for (const char* id : ids)
+      for (const auto& s : observer.states(id)) n += s.bridging_gap() ? 0 : 1;
+    return n;
+  };
+  ASSERT_TRUE(wait_until([&] {
+    auto a = observer.status("estimator", "shardA");
+    auto b = observer.status("estimator", "shardB");
+    return a && b && a->received() >= estimated({"synth01", "synth02"}) && b->received() >= estimated({"synth03"});
+  }, 5s));
 
   for (const char* id : {"synth01", "synth02", "synth03"}) {
     const auto states = observer.states(id);

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <random>
 
 #include "data/preprocess.hpp"
 #include "data/synth.hpp"
@@ -97,6 +99,79 @@ TEST(EstimatorSynthetic, TracksPhaseSpeedAndEvents) {
   EXPECT_LT(median(abs_err), 20.0) << "event timing error (median |error|) under 20 ms";
   std::printf("phase |err| median %.4f, v |err| median %.4f, event |err| median %.1f ms over %zu events\n",
               median(r.phase_err), median(r.v_err), median(abs_err), abs_err.size());
+}
+
+/// Median variance_scale over the last half of a walk whose velocities get extra white noise.
+double median_variance_scale(const std::shared_ptr<const GaitModel>& model, const SynthTrial& st, double extra_sd) {
+  const Kinematics kin = compute_kinematics(st.trial);
+  GaitEstimator est(model, EstimatorConfig{});
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  std::vector<double> scales;
+  for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
+    VelocitySample s;
+    s.t_s = st.trial.time_s(i);
+    s.z = kin.velocity.row(i).transpose();
+    for (int c = 0; c < kChannels; ++c) s.z(c) += extra_sd * n01(rng);
+    est.step(s);
+    if (est.estimate().locked() && i > st.trial.samples() / 2) scales.push_back(est.estimate().variance_scale);
+  }
+  return median(scales);
+}
+
+/// GaitEstimate::variance_scale is the subject's NIS level: innovations c times larger than the
+/// model's sigma^2 widen every prediction by about c (never below 1).
+TEST(EstimatorSynthetic, VarianceScaleFollowsTheSubjectsNoiseLevel) {
+  auto model = synthetic_model(4);
+  SynthConfig c;
+  c.duration_s = 30;
+  c.seed = 778;
+  const SynthTrial st = synthesize_walk(random_subject("noisy", 12), c);
+  const double clean = median_variance_scale(model, st, 0.0);
+  const double noisy = median_variance_scale(model, st, 2.0 * std::sqrt(model->sigma2()));
+  std::printf("variance_scale median: clean %.2f, noisy %.2f\n", clean, noisy);
+  // The extra noise adds 4 sigma^2 to the innovations; per dof of S = R + H P H' (>= sigma^2)
+  // that is at most 4, and most of it while P is small.
+  EXPECT_GE(clean, 1.0);
+  EXPECT_LT(clean, 4.0);
+  EXPECT_GT(noisy - clean, 2.0);
+  EXPECT_LT(noisy - clean, 4.5);
+}
+
+/// A subject walking faster than v_max: the optimum sits on the bound (SLSQP with bounds), the
+/// estimate stays finite and inside its bounds, and the conformance statistic says it does not
+/// fit instead of reporting a locked, conforming estimate.
+TEST(EstimatorSynthetic, WalkingFasterThanVMaxPinsVAtTheBoundAndIsFlagged) {
+  auto model = synthetic_model(4);
+  SynthConfig c;
+  c.duration_s = 20;
+  c.seed = 779;
+  const SynthTrial st = synthesize_walk(random_subject("fast", 13), c);
+  EstimatorConfig cfg;
+  cfg.v_max = 0.8 / st.truth.stride_time_s(0);  // 20 % below the subject's stride frequency
+  const Kinematics kin = compute_kinematics(st.trial);
+  GaitEstimator est(model, cfg);
+  int at_bound = 0, tracked = 0, flagged = 0;
+  for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
+    VelocitySample s;
+    s.t_s = st.trial.time_s(i);
+    s.z = kin.velocity.row(i).transpose();
+    est.step(s);
+    const GaitEstimate& e = est.estimate();
+    for (int k = 0; k < e.x.size(); ++k) {
+      ASSERT_TRUE(std::isfinite(e.x(k))) << "step " << i;
+      ASSERT_LE(e.x(k), est.upper_bounds()(k) + 1e-9) << "step " << i << " index " << k;
+      ASSERT_GE(e.x(k), est.lower_bounds()(k) - 1e-9) << "step " << i << " index " << k;
+    }
+    if (e.mode != EstimatorMode::Tracking) continue;
+    ++tracked;
+    at_bound += e.v() > cfg.v_max - 1e-6 ? 1 : 0;
+    flagged += !e.conforming || e.diverged || e.reinitialized ? 1 : 0;
+  }
+  std::printf("tracking steps %d, v at the bound %d, flagged %d\n", tracked, at_bound, flagged);
+  ASSERT_GT(tracked, 0);
+  EXPECT_GT(at_bound, tracked / 2) << "the optimum is pushed against v_max";
+  EXPECT_GT(flagged, 0) << "a walk the bounds cannot follow must not look conforming";
 }
 
 }  // namespace

@@ -69,7 +69,16 @@ TEST(Predictor, StandardDeviationMatchesMonteCarlo) {
   pred.predict(e, Vector6::Zero(), 0.3, mean_pred);
   pred.predict_events(e, EventRule::NextCycle, ev_mean);
   const int N = 4000;
-  double sum_sq_angle = 0, sum_sq_acc = 0, sum_sq_to = 0;
+  // Velocity and jerk on the channel whose sigma is largest (linearization dominates there too).
+  auto widest = [&](auto signal) {
+    int best = 0;
+    for (int c = 1; c < kChannels; ++c)
+      if (signal(mean_pred.channel[static_cast<std::size_t>(c)]).std > signal(mean_pred.channel[static_cast<std::size_t>(best)]).std) best = c;
+    return static_cast<std::size_t>(best);
+  };
+  const std::size_t cv = widest([](const JointPrediction& j) { return j.velocity; });
+  const std::size_t cj = widest([](const JointPrediction& j) { return j.jerk; });
+  double sum_sq_angle = 0, sum_sq_acc = 0, sum_sq_to = 0, sum_sq_vel = 0, sum_sq_jerk = 0;
   for (int k = 0; k < N; ++k) {
     GaitEstimate s = e;
     Eigen::VectorXd z(e.x.size());
@@ -82,6 +91,8 @@ TEST(Predictor, StandardDeviationMatchesMonteCarlo) {
     // dominates (where first-order terms nearly cancel, second-order ones take over).
     sum_sq_acc += std::pow(p.channel[3].acceleration.value - mean_pred.channel[3].acceleration.value, 2);
     sum_sq_to += std::pow(ev.legs[0][3].time_to_s - ev_mean.legs[0][3].time_to_s, 2);
+    sum_sq_vel += std::pow(p.channel[cv].velocity.value - mean_pred.channel[cv].velocity.value, 2);
+    sum_sq_jerk += std::pow(p.channel[cj].jerk.value - mean_pred.channel[cj].jerk.value, 2);
   }
   // Model noise terms are not part of the state spread: compare only the state part.
   const double angle_model = model.sigma2() * 0.95 * 0.3 / model.hyperparameters().points;
@@ -91,6 +102,37 @@ TEST(Predictor, StandardDeviationMatchesMonteCarlo) {
   EXPECT_NEAR(std::sqrt(sum_sq_acc / N), mean_pred.channel[3].acceleration.std, 0.05 * mean_pred.channel[3].acceleration.std);
   EXPECT_NEAR(std::sqrt(sum_sq_to / N), std::sqrt(std::pow(ev_mean.legs[0][3].std_s, 2) - to_model),
               0.05 * ev_mean.legs[0][3].std_s);
+  // Velocity carries the model's own noise v^2 sigma^2 (eq. 28); jerk has none.
+  const double vel_model = 0.95 * 0.95 * model.sigma2();
+  const double vel_state = std::sqrt(std::pow(mean_pred.channel[cv].velocity.std, 2) - vel_model);
+  EXPECT_NEAR(std::sqrt(sum_sq_vel / N), vel_state, 0.05 * vel_state) << "channel " << cv;
+  EXPECT_NEAR(std::sqrt(sum_sq_jerk / N), mean_pred.channel[cj].jerk.std, 0.05 * mean_pred.channel[cj].jerk.std)
+      << "channel " << cj;
+}
+
+/// variance_scale (the subject's NIS level, >= 1) scales every predicted variance; below 1 it
+/// never narrows them.
+TEST(Predictor, VarianceScaleWidensEverySigmaAndNeverNarrows) {
+  const GaitModel model = testing::make_random_model(3, 6, 4);
+  const Predictor pred(model);
+  GaitEstimate e = make_estimate(model, 0.95, 0.2, 0.5);
+  HorizonPrediction base, scaled;
+  EventPrediction ev_base, ev_scaled;
+  pred.predict(e, Vector6::Zero(), 0.3, base);
+  pred.predict_events(e, ev_base);
+  for (double scale : {4.0, 0.25}) {
+    e.variance_scale = scale;
+    pred.predict(e, Vector6::Zero(), 0.3, scaled);
+    pred.predict_events(e, ev_scaled);
+    const double f = std::sqrt(std::max(1.0, scale));
+    for (std::size_t c = 0; c < base.channel.size(); ++c) {
+      EXPECT_NEAR(scaled.channel[c].angle.std, f * base.channel[c].angle.std, 1e-12 * f);
+      EXPECT_NEAR(scaled.channel[c].velocity.std, f * base.channel[c].velocity.std, 1e-9 * f);
+      EXPECT_NEAR(scaled.channel[c].jerk.std, f * base.channel[c].jerk.std, 1e-6 * f * base.channel[c].jerk.std);
+      EXPECT_DOUBLE_EQ(scaled.channel[c].velocity.value, base.channel[c].velocity.value);
+    }
+    EXPECT_NEAR(ev_scaled.legs[0][3].std_s, f * ev_base.legs[0][3].std_s, 1e-12);
+  }
 }
 
 /// eq. (36) jumps a whole cycle once the model phase passes the event; the grace rule reports
