@@ -16,6 +16,7 @@ add_library(gaitcast_core STATIC
   gait/estimator.cpp
   gait/estimator_startup.cpp
   gait/estimator_events.cpp
+  gait/estimator_conformance.cpp
   gait/predictor.cpp
   gait/sensed_events.cpp
   data/sha256.cpp
