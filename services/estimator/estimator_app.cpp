@@ -1,6 +1,7 @@
 #include "estimator/estimator_app.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -219,10 +220,26 @@ void EstimatorApp::publish_status() {
   r.overruns = shared_.overruns.load();
   r.published = shared_.published.load();
   r.latency = shared_.latency.take();
-  const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns;
+  // G31: shedding since the last status means more offered than the workers can step.
+  const std::int64_t now = svc::mono_ns();
+  const std::uint64_t shed = shared_.shed.load(), steps = shared_.steps.load();
+  const std::uint64_t shed_period = shed - shed_seen_, steps_period = steps - steps_seen_;
+  const double period_s = status_ns_ > 0 ? static_cast<double>(now - status_ns_) * 1e-9 : 0.0;
+  shed_seen_ = shed;
+  steps_seen_ = steps;
+  status_ns_ = now;
+  const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns ||
+                        shed_period > 0;
   r.health = degraded ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
-  r.detail = std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
-             std::to_string(shared_.reinitializations.load()) + " re-initializations";
+  r.detail.clear();
+  if (shed_period > 0) {
+    const double rate = period_s > 0 ? static_cast<double>(shed_period) / period_s : 0.0;
+    const double share = 100.0 * static_cast<double>(shed_period) / static_cast<double>(shed_period + steps_period);
+    r.detail = "overload: shedding " + std::to_string(std::llround(rate)) + " steps/s (" +
+               std::to_string(std::llround(share)) + " %); ";
+  }
+  r.detail += std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
+              std::to_string(shared_.reinitializations.load()) + " re-initializations";
   // Legs swapped (or a lock on the wrong leg): see SubjectSlot::check_half_cycle_jump.
   if (const auto jumps = shared_.half_cycle_jumps.load()) {
     r.detail += ", " + std::to_string(jumps) + " half-cycle phase jumps (legs swapped?)";

@@ -71,6 +71,9 @@ class EstimatorApp {
   std::uint64_t reader_out_of_bounds_ = 0, reader_malformed_ = 0, reader_rejected_ = 0;  // already added to reasons
   std::uint64_t internal_errors_seen_ = 0;
   std::uint64_t event_reader_malformed_ = 0;  // already added to reasons
+  // G31: shed and stepped counts and the time at the last status, for the period's shed rate.
+  std::uint64_t shed_seen_ = 0, steps_seen_ = 0;
+  std::int64_t status_ns_ = 0;
 };
 
 }  // namespace gaitcast::estimator

@@ -22,10 +22,11 @@ SubjectSlot::~SubjectSlot() = default;
 
 bool SubjectSlot::post(const msg::JointState& sample, std::int64_t receipt_mono_ns) {
   std::lock_guard<std::mutex> lock(inbox_mutex_);
-  if (count_ == inbox_.size()) {  // the worker fell behind: fresher data wins
+  if (count_ == inbox_.size()) {  // the worker fell behind: fresher data wins (shed, G31)
     head_ = (head_ + 1) % inbox_.size();
     --count_;
     shared_.dropped.fetch_add(1, std::memory_order_relaxed);
+    shared_.shed.fetch_add(1, std::memory_order_relaxed);
   }
   Item& item = inbox_[(head_ + count_) % inbox_.size()];
   item.tick = false;
@@ -49,7 +50,7 @@ bool SubjectSlot::post_tick(std::int64_t now_mono_ns) {
   return true;
 }
 
-void SubjectSlot::drain() {
+bool SubjectSlot::drain() {
   if (!estimator_) {
     // Built here, not in the listener: construction sizes every workspace. The settings were
     // validated at start-up, so this does not throw for them.
@@ -71,13 +72,16 @@ void SubjectSlot::drain() {
         event = true;
       } else if (count_ == 0) {
         scheduled_ = false;
-        return;
+        return false;
       } else {
         item = inbox_[head_];
         head_ = (head_ + 1) % inbox_.size();
         --count_;
+        // Ticks are queued only into an empty inbox: what follows a sample is a sample.
+        superseded_ = count_ > 0;
       }
     }
+    stepped_ = false;
     try {
       if (event) {
         on_event(current_event_);
@@ -88,6 +92,15 @@ void SubjectSlot::drain() {
       }
     } catch (const std::exception&) {  // e.g. bad_alloc: drop this item, keep the subject alive
       shared_.internal_errors.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (stepped_) {
+      // One MHE step per turn (G31): the others waiting go first.
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
+      if (count_ == 0 && event_count_ == 0) {
+        scheduled_ = false;
+        return false;
+      }
+      return true;
     }
   }
 }
@@ -135,12 +148,21 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
     shared_.decimated.fetch_add(1, std::memory_order_relaxed);
     return;
   }
+  if (superseded_) {
+    // G31: a newer sample is waiting, so this step would be stale before it is out. Its seq,
+    // stamp and channels are recorded above; the due grid is left for the newer one.
+    shared_.shed.fetch_add(1, std::memory_order_relaxed);
+    shared_.dropped.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   next_due_ns_ = (!have_due_ || stamp - next_due_ns_ >= period) ? stamp + period : next_due_ns_ + period;
   have_due_ = true;
 
   const std::int64_t t0 = svc::mono_ns();
   const SampleVerdict verdict = estimator_->step(input_.velocity);
   const std::int64_t compute_ns = svc::mono_ns() - t0;
+  stepped_ = true;
+  shared_.steps.fetch_add(1, std::memory_order_relaxed);
   switch (verdict) {
     case SampleVerdict::Accepted: break;
     case SampleVerdict::NonFinite: return reject(svc::Reason::kNonFinite);

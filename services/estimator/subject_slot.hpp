@@ -54,6 +54,9 @@ struct SharedContext {
   svc::LatencyStats latency;
   std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
       publish_failures{0}, reinitializations{0}, internal_errors{0}, half_cycle_jumps{0}, events_used{0};
+  /// G31: due samples not stepped because a newer one of the subject was waiting (also in
+  /// dropped, with the inbox overflows, which count here too), and the MHE steps done.
+  std::atomic<std::uint64_t> shed{0}, steps{0};
 };
 
 class SubjectSlot {
@@ -69,9 +72,11 @@ class SubjectSlot {
   /// drop-oldest policy never evicts one (a full event inbox drops its oldest, counted as
   /// dropped). True: schedule the slot.
   bool post_event(const msg::SensedGaitEvent& sample);
-  /// Worker thread: processes the inbox until it is empty (queued events first: they were
-  /// stamped before the samples still queued).
-  void drain();
+  /// Worker thread: processes the inbox (queued events first: they were stamped before the
+  /// samples still queued) until it is empty or one MHE step has been done. A due sample with
+  /// a newer one queued behind it is checked and counted but not stepped (shed, G31). True:
+  /// more is queued and the slot stays scheduled: the caller queues it again, behind the others.
+  bool drain();
 
   /// This subject's sensed events per outcome since it appeared: the estimator's verdicts
   /// (index = EventVerdict) and the refusals before it (clock mismatch, malformed). Any thread.
@@ -123,6 +128,8 @@ class SubjectSlot {
   std::size_t head_ = 0, count_ = 0;
   bool scheduled_ = false;
   Item current_;  // drain()'s copy of the item in process (built once: see drain)
+  bool superseded_ = false;  // a newer sample is queued behind current_ (G31)
+  bool stepped_ = false;     // on_sample ran the MHE
   std::vector<msg::SensedGaitEvent> events_;  // ring, own depth
   std::size_t event_head_ = 0, event_count_ = 0;
   msg::SensedGaitEvent current_event_;

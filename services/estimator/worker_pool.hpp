@@ -4,8 +4,10 @@
 ///
 /// A slot is scheduled only by the post() that found it idle, and stays out of the queue
 /// until its drain() has emptied the inbox, so one subject is never processed by two workers
-/// at once and its samples keep their order; different subjects run in parallel. The ready
-/// queue is a ring sized to the maximum number of subjects: scheduling allocates nothing.
+/// at once and its samples keep their order; different subjects run in parallel. A drain()
+/// does one MHE step and hands the slot back to the tail when more waits (round robin over
+/// subjects, G31). The ready queue is a ring sized to the maximum number of subjects:
+/// scheduling allocates nothing.
 
 #include <condition_variable>
 #include <memory>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "common/stall_watchdog.hpp"
+#include "estimator/ready_ring.hpp"
 #include "estimator/subject_slot.hpp"
 
 namespace gaitcast::estimator {
@@ -37,8 +40,7 @@ class WorkerPool {
 
   std::mutex mutex_;
   std::condition_variable ready_;
-  std::vector<std::shared_ptr<SubjectSlot>> ring_;
-  std::size_t head_ = 0, count_ = 0;
+  ReadyRing ring_;
   bool stopping_ = false;
   svc::StallWatchdog& watchdog_;
   std::vector<std::thread> threads_;

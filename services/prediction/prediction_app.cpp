@@ -69,10 +69,15 @@ PredictionApp::~PredictionApp() {
 
 void PredictionApp::state_loop() {
   const auto timeout_ns = static_cast<std::int64_t>(config_.subject_timeout_s * 1e9);
+  const auto max_age_ns = static_cast<std::int64_t>(config_.max_age_s * 1e9);
   std::int64_t next_expiry = svc::mono_ns() + 1'000'000'000;
   for (;;) {
     auto item = states_.pop_for(std::chrono::milliseconds(100));
-    if (item) {
+    if (item && svc::mono_ns() - item->receipt_ns > max_age_ns) {
+      // G31: behind by more than a reply may be (estimate_stale): events from it would be old
+      // data served as fresh. Dropping it is what lets the queue catch up.
+      ++stale_dropped_;
+    } else if (item) {
       watchdog_.begin(1, svc::mono_ns());
       handle_state(*item);
       watchdog_.end(1);
@@ -204,12 +209,17 @@ void PredictionApp::publish_status() {
   svc::StatusReport r;
   r.subjects = counts.subjects;
   r.received = sc.received + rc.received;
-  r.dropped = states_.dropped() + requests_.dropped();
+  const std::uint64_t stale_dropped = stale_dropped_.load();
+  r.dropped = states_.dropped() + requests_.dropped() + stale_dropped;
   r.published = events_published_.load() + replies_published_.load();
   r.latency = latency_.take();
-  r.health = counts.stale > 0 || publish_failures_.load() > 0 || r.dropped > 0 ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
+  // Dropping since the last status (not ever: the service recovers by itself, G31).
+  const bool dropping = r.dropped > dropped_seen_;
+  dropped_seen_ = r.dropped;
+  r.health = counts.stale > 0 || publish_failures_.load() > 0 || dropping ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
   r.detail = std::to_string(counts.usable) + "/" + std::to_string(counts.subjects) + " subjects usable, " +
              std::to_string(counts.stale) + " stale; " + std::to_string(replies_published_.load()) + " replies";
+  if (stale_dropped > 0) r.detail += "; " + std::to_string(stale_dropped) + " states older than max_age_s dropped";
   status_->publish(r, reasons_);
 }
 

@@ -75,6 +75,10 @@ class PredictionApp {
 
   std::atomic<std::uint64_t> events_published_{0}, replies_published_{0}, bad_requests_{0}, publish_failures_{0};
   std::uint64_t reader_oob_ = 0, reader_malformed_ = 0, reader_rejected_ = 0;
+  // G31: states older than max_age_s when their turn came (never turned into events), and
+  // the dropped total at the last status (DEGRADED while it grows).
+  std::atomic<std::uint64_t> stale_dropped_{0};
+  std::uint64_t dropped_seen_ = 0;
 
   dds::ParticipantPtr participant_;
   std::unique_ptr<svc::StatusPublisher> status_;

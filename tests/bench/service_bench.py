@@ -12,6 +12,18 @@ prints one markdown table per experiment:
             its JointState, or never), latency, CPU of each service
 
   tests/bench/service_bench.py --build build --latency --capacity 10,30,50,70 --transports udp,udp+shm
+
+--json FILE also writes every row there: {"latency": [...], "capacity": [...]}, a capacity row being
+{"subjects", "offered_steps", "estimated_steps", "missed_late", "missed_never", "shed",
+ "min_subject_rate_hz", "max_estimate_age_ms", "e2e_p50_ms", "e2e_p99_ms", ...} (issue 13 item 5):
+  offered_steps    JointStates offered to the estimator in the window (each subject's joint_seq span)
+  estimated_steps  fresh GaitStates (not bridging a gap) received in the window
+  missed_late      ... published later than 10 ms after their JointState; missed_never: never estimated
+  shed             superseded samples the estimator dropped on purpose (ServiceStatus.dropped, its
+                   rate over the window times the window)
+  min_subject_rate_hz  the least-served subject's fresh GaitStates per second (0 if one never appeared)
+  max_estimate_age_ms  worst age of the newest GaitEvents a controller holds (now - the JointState
+                   publication it came from), over subjects and the window
 """
 import argparse
 import json
@@ -54,7 +66,7 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
                      "--set", f"bridge.stagger_slots={args.stagger}"] + common)
     probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
                               str(args.warmup + 0.5), "--duration", str(args.duration), "--decimation",
-                              str(int(round(rate / 100))), "--transports", transports],
+                              str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)],
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
     time.sleep(args.warmup + 0.5)
     cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
@@ -82,6 +94,34 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
     return result
 
 
+def status_rate_delta(r, key, field, duration):
+    """A ServiceStatus counter's increase over the window, from its rate between the first and last status."""
+    a, b = r.get("first_status", {}).get(key), r.get("status", {}).get(key)
+    if not a or not b or b["stamp_ns"] <= a["stamp_ns"]:
+        return None
+    return round((b[field] - a[field]) / ((b["stamp_ns"] - a["stamp_ns"]) * 1e-9) * duration)
+
+
+def capacity_row(n, transports, workers, r, duration):
+    est = r["status"].get("estimator/main", {})
+    return {"subjects": n, "transports": transports, "workers": workers,
+            "offered_steps": r["offered_steps"], "estimated_steps": r["states"] - r["bridged"],
+            "missed_late": r["late_steps"], "missed_never": r["missing_steps"],
+            "shed": status_rate_delta(r, "estimator/main", "dropped", duration),
+            "min_subject_rate_hz": round(r["min_subject_rate_hz"], 2),
+            "max_estimate_age_ms": round(r["max_estimate_age_ms"], 2),
+            "e2e_p50_ms": round(r["e2e_p50_us"] / 1000, 3), "e2e_p99_ms": round(r["e2e_p99_us"] / 1000, 3),
+            "estimator_step_p99_us": est.get("latency_p99_us", 0), "estimator_health": est.get("health"),
+            "estimator_detail": est.get("detail"), "cpu": r["cpu"]}
+
+
+def latency_row(rate, transports, r):
+    return {"rate_hz": rate, "transports": transports, "events": r["events"],
+            "e2e_p50_ms": round(r["e2e_p50_us"] / 1000, 3), "e2e_p99_ms": round(r["e2e_p99_us"] / 1000, 3),
+            "e2e_max_ms": round(r["e2e_max_us"] / 1000, 3), "state_p50_ms": round(r["state_p50_us"] / 1000, 3),
+            "state_p99_ms": round(r["state_p99_us"] / 1000, 3), "missed_steps": r["missed_steps"]}
+
+
 def fmt_us(x):
     return f"{x / 1000:.2f}"
 
@@ -100,7 +140,14 @@ def main():
     p.add_argument("--nice", type=int, default=0,
                    help="run every process at this nice value (e.g. -10 on a host shared with other load)")
     p.add_argument("--stagger", type=int, default=1, help="bridge.stagger_slots (1 = all subjects at once)")
+    p.add_argument("--json", help="also write the rows to this file (see above)")
     args = p.parse_args()
+    rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "latency": [], "capacity": []}
+
+    def save():
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(rows, f, indent=1)
 
     work = tempfile.mkdtemp(prefix="gaitcast-bench-")
     model = args.model or make_model(args.build + "/bin", work)
@@ -116,24 +163,30 @@ def main():
             for rate in (100, 500):
                 r = run_case(args, model, work, domain, 1, rate, transports, args.workers)
                 domain += 1
+                rows["latency"].append(latency_row(rate, transports, r))
+                save()
                 print(f"| {rate} Hz | {r['events']} | {fmt_us(r['e2e_p50_us'])} | {fmt_us(r['e2e_p99_us'])} | "
                       f"{fmt_us(r['e2e_max_us'])} | {fmt_us(r['state_p50_us'])} | {fmt_us(r['state_p99_us'])} | "
                       f"{r['missed_steps']} |", flush=True)
             print()
         if args.capacity:
             print(f"## Capacity at 100 Hz per subject ({transports}, estimator.workers={args.workers})\n")
-            print("| subjects | steps | missed (late + never) | e2e p50 ms | e2e p99 ms | estimator step p99 us | "
-                  "CPU estimator | CPU prediction | CPU bridge |")
-            print("|---|---|---|---|---|---|---|---|---|")
+            print("| subjects | offered | estimated | missed (late + never) | shed | min subject Hz | max age ms | "
+                  "e2e p50 ms | e2e p99 ms | estimator step p99 us | CPU estimator | CPU prediction | CPU bridge |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
             for n in [int(x) for x in args.capacity.split(",")]:
                 r = run_case(args, model, work, domain, n, 100, transports, args.workers)
                 domain += 1
-                est = r["status"].get("estimator/main", {})
+                row = capacity_row(n, transports, args.workers, r, args.duration)
+                rows["capacity"].append(row)
+                save()
                 cpu = r["cpu"]
-                print(f"| {n} | {r['states'] - r['bridged']} | {r['missed_steps']} ({r['late_steps']} + "
-                      f"{r['missing_steps']}) | {fmt_us(r['e2e_p50_us'])} | {fmt_us(r['e2e_p99_us'])} | "
-                      f"{est.get('latency_p99_us', 0):.0f} | {cpu.get('estimator', 0):.0%} | "
-                      f"{cpu.get('prediction', 0):.0%} | {cpu.get('bridge', 0):.0%} |", flush=True)
+                print(f"| {n} | {row['offered_steps']} | {row['estimated_steps']} | {r['missed_steps']} "
+                      f"({row['missed_late']} + {row['missed_never']}) | {row['shed']} | "
+                      f"{row['min_subject_rate_hz']:.1f} | {row['max_estimate_age_ms']:.0f} | "
+                      f"{row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | {row['estimator_step_p99_us']:.0f} | "
+                      f"{cpu.get('estimator', 0):.0%} | {cpu.get('prediction', 0):.0%} | {cpu.get('bridge', 0):.0%} |",
+                      flush=True)
             print()
 
 

@@ -5,7 +5,10 @@
 //  - missed steps per the capacity criterion: a gait_state published later than one estimator
 //    period after its JointState, or a JointState with no gait_state at all (joint_seq jumps
 //    by more than the decimation factor);
-//  - per-subject counts and the last ServiceStatus of every service instance.
+//  - per-subject counts and rates, the worst age of the newest estimate a controller holds
+//    (GaitEvents arrival minus the JointState publication of the previous fresh one), the
+//    JointStates offered (joint_seq span of each subject's states / decimation);
+//  - the first and last ServiceStatus of every service instance inside the window.
 // Used by tests/bench/service_bench.py and by hand:
 //   gaitcast-service-probe --domain 7 --duration 10 --warmup 3 --decimation 1 --period-ms 10
 #include <algorithm>
@@ -33,7 +36,9 @@ namespace {
 
 struct SubjectStats {
   std::uint64_t states = 0, bridged = 0, unlocked = 0, events = 0, late = 0, missing = 0;
-  std::uint64_t last_joint_seq = 0;
+  std::uint64_t last_joint_seq = 0, first_joint_seq = 0;
+  std::int64_t last_event_joint_ns = 0;  // joint_publish_mono_ns of the newest fresh GaitEvents
+  std::int64_t max_age_ns = 0;           // worst age of the newest estimate held (issue 13)
 };
 
 std::int64_t percentile(std::vector<std::int64_t> v, double q) {
@@ -47,13 +52,14 @@ int run(int argc, char** argv) {
   CLI::App app{"Measures end-to-end latency and missed steps of the running gaitcast services"};
   int domain = 0;
   double duration = 10, warmup = 2, period_ms = 10;
-  int decimation = 1;
+  int decimation = 1, expected = 0;
   std::string transports = "udp";
   app.add_option("--domain", domain)->required();
   app.add_option("--duration", duration, "Measuring time, s (after the warm-up)");
   app.add_option("--warmup", warmup, "Ignore this long first, s (start-up searches)");
   app.add_option("--period-ms", period_ms, "Estimator period: a state later than this after its JointState is a missed step");
   app.add_option("--decimation", decimation, "JointStates per estimator step (bridge rate / estimator rate)");
+  app.add_option("--subjects", expected, "Subjects expected: fewer seen makes min_subject_rate_hz 0");
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
   CLI11_PARSE(app, argc, argv);
   runtime::route_fastdds_log([](runtime::FastddsLogLevel, std::string_view, std::string_view) {});
@@ -61,7 +67,7 @@ int run(int argc, char** argv) {
   std::mutex mutex;
   std::map<std::string, SubjectStats> subjects;
   std::vector<std::int64_t> e2e, state_latency;
-  std::map<std::string, nlohmann::json> statuses;
+  std::map<std::string, nlohmann::json> statuses, first_statuses;
   std::atomic<bool> measuring{false};
   const auto period_ns = static_cast<std::int64_t>(period_ms * 1e6);
   {
@@ -89,32 +95,55 @@ int run(int argc, char** argv) {
       if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + static_cast<std::uint64_t>(decimation)) {
         sub.missing += (s.joint_seq() - sub.last_joint_seq) / static_cast<std::uint64_t>(decimation) - 1;
       }
+      if (sub.first_joint_seq == 0) sub.first_joint_seq = s.joint_seq();
       sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
     });
     dds::Reader<msg::GaitEventsPubSubType> events_reader(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
       const std::int64_t now = svc::mono_ns();
       if (!measuring || e.bridging_gap()) return;
       std::lock_guard<std::mutex> lock(mutex);
-      ++subjects[e.subject_id().to_string()].events;
+      SubjectStats& sub = subjects[e.subject_id().to_string()];
+      ++sub.events;
       e2e.push_back(now - e.joint_publish_mono_ns());
+      // Just before this arrival the controller held the previous estimate: its age then.
+      if (sub.last_event_joint_ns != 0) sub.max_age_ns = std::max(sub.max_age_ns, now - sub.last_event_joint_ns);
+      sub.last_event_joint_ns = std::max(sub.last_event_joint_ns, e.joint_publish_mono_ns());
     });
     dds::Reader<msg::ServiceStatusPubSubType> status_reader(ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
       nlohmann::json j = svc::status_to_json(s);
+      j["stamp_ns"] = s.stamp_ns();
+      const std::string key = s.service().to_string() + "/" + s.instance().to_string();
       std::lock_guard<std::mutex> lock(mutex);
-      statuses[s.service().to_string() + "/" + s.instance().to_string()] = j;
+      if (!measuring) return;
+      if (!first_statuses.count(key)) first_statuses[key] = j;
+      statuses[key] = j;
     });
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
     measuring = true;
     std::this_thread::sleep_for(std::chrono::duration<double>(duration));
-    measuring = false;
+    {
+      // A subject's estimate ages until the window's end too.
+      std::lock_guard<std::mutex> lock(mutex);
+      const std::int64_t end = svc::mono_ns();
+      for (auto& [id, sub] : subjects) {
+        if (sub.last_event_joint_ns != 0) sub.max_age_ns = std::max(sub.max_age_ns, end - sub.last_event_joint_ns);
+      }
+      measuring = false;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   runtime::shutdown_fastdds_log();
 
   std::lock_guard<std::mutex> lock(mutex);
   nlohmann::json out;
-  std::uint64_t late = 0, missing = 0, states = 0, events = 0, bridged = 0, unlocked = 0;
+  std::uint64_t late = 0, missing = 0, states = 0, events = 0, bridged = 0, unlocked = 0, offered = 0;
+  double min_rate = expected > 0 && subjects.size() < static_cast<std::size_t>(expected) ? 0.0 : 1e300;
+  std::int64_t max_age = 0;
   for (const auto& [id, s] : subjects) {
+    const double rate = static_cast<double>(s.states - s.bridged) / duration;
+    min_rate = std::min(min_rate, rate);
+    max_age = std::max(max_age, s.max_age_ns);
+    if (s.first_joint_seq != 0) offered += (s.last_joint_seq - s.first_joint_seq) / static_cast<std::uint64_t>(decimation) + 1;
     late += s.late;
     missing += s.missing;
     states += s.states;
@@ -122,9 +151,14 @@ int run(int argc, char** argv) {
     bridged += s.bridged;
     unlocked += s.unlocked;
     out["per_subject"][id] = {{"states", s.states}, {"events", s.events}, {"late", s.late}, {"missing", s.missing},
-                              {"bridged", s.bridged}, {"unlocked", s.unlocked}};
+                              {"bridged", s.bridged}, {"unlocked", s.unlocked}, {"rate_hz", rate},
+                              {"max_age_ms", static_cast<double>(s.max_age_ns) * 1e-6}};
   }
   out["subjects"] = subjects.size();
+  out["offered_steps"] = offered;
+  out["min_subject_rate_hz"] = subjects.empty() ? 0.0 : min_rate;
+  out["max_estimate_age_ms"] = static_cast<double>(max_age) * 1e-6;
+  out["first_status"] = first_statuses;
   out["states"] = states;
   out["events"] = events;
   out["bridged"] = bridged;

@@ -60,3 +60,8 @@ gtest_discover_tests(test_bridge_pipeline DISCOVERY_TIMEOUT 60
 add_executable(test_bridge_foot_sensor test_bridge_foot_sensor.cpp)
 target_link_libraries(test_bridge_foot_sensor PRIVATE gaitcast_bridge GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_bridge_foot_sensor DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
+# In-process, no DDS entities: the estimator service's fair load shedding (G31).
+add_executable(test_overload_shedding test_overload_shedding.cpp)
+target_link_libraries(test_overload_shedding PRIVATE gaitcast_estimator_service GTest::gtest GTest::gtest_main)
+target_include_directories(test_overload_shedding PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+gtest_discover_tests(test_overload_shedding DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
