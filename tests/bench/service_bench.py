@@ -66,14 +66,18 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
                      "--set", f"bridge.stagger_slots={args.stagger}"] + common)
     probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
                               str(args.warmup + 0.5), "--duration", str(args.duration), "--decimation",
-                              str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)],
+                              str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)]
+                             + (["--no-states"] if args.events_only else []),
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
     time.sleep(args.warmup + 0.5)
+    procs["probe"] = probe
     cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()
-    out, _ = probe.communicate(timeout=args.duration + 30)
+    time.sleep(max(args.duration - 0.3, 0.1))  # CPU read while the probe still measures
     elapsed = time.monotonic() - t0
     cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / elapsed for n, p in procs.items() if p.poll() is None}
+    del procs["probe"]
+    out, _ = probe.communicate(timeout=30)
     exits = {}
     procs["bridge"].wait(timeout=total + 30)
     for n in ("estimator", "prediction", "bridge"):
@@ -112,7 +116,8 @@ def capacity_row(n, transports, workers, r, duration):
             "max_estimate_age_ms": round(r["max_estimate_age_ms"], 2),
             "e2e_p50_ms": round(r["e2e_p50_us"] / 1000, 3), "e2e_p99_ms": round(r["e2e_p99_us"] / 1000, 3),
             "estimator_step_p99_us": est.get("latency_p99_us", 0), "estimator_health": est.get("health"),
-            "estimator_detail": est.get("detail"), "cpu": r["cpu"]}
+            "estimator_detail": est.get("detail"), "cpu": r["cpu"], "status_first": r.get("first_status"),
+            "status_last": r.get("status")}
 
 
 def latency_row(rate, transports, r):
@@ -141,8 +146,13 @@ def main():
                    help="run every process at this nice value (e.g. -10 on a host shared with other load)")
     p.add_argument("--stagger", type=int, default=1, help="bridge.stagger_slots (1 = all subjects at once)")
     p.add_argument("--json", help="also write the rows to this file (see above)")
+    p.add_argument("--events-only", action="store_true",
+                   help="the probe reads GaitEvents, not GaitState: a step counts as estimated when its GaitEvents "
+                        "arrive, late when the prediction service published them > 10 ms after the JointState "
+                        "(above ~3000 states/s the probe's GaitState reader itself fell behind)")
     args = p.parse_args()
-    rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "latency": [], "capacity": []}
+    rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "load": os.getloadavg()[0],
+            "events_only": args.events_only, "latency": [], "capacity": []}
 
     def save():
         if args.json:

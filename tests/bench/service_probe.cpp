@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -53,12 +54,16 @@ int run(int argc, char** argv) {
   int domain = 0;
   double duration = 10, warmup = 2, period_ms = 10;
   int decimation = 1, expected = 0;
+  bool no_states = false;
   std::string transports = "udp";
   app.add_option("--domain", domain)->required();
   app.add_option("--duration", duration, "Measuring time, s (after the warm-up)");
   app.add_option("--warmup", warmup, "Ignore this long first, s (start-up searches)");
   app.add_option("--period-ms", period_ms, "Estimator period: a state later than this after its JointState is a missed step");
   app.add_option("--decimation", decimation, "JointStates per estimator step (bridge rate / estimator rate)");
+  app.add_flag("--no-states", no_states,
+               "Judge steps by the GaitEvents (published by the prediction service) and read no GaitState: "
+               "at thousands of states per second this probe's own reader fell behind (issue 13)");
   app.add_option("--subjects", expected, "Subjects expected: fewer seen makes min_subject_rate_hz 0");
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
   CLI11_PARSE(app, argc, argv);
@@ -79,30 +84,42 @@ int run(int argc, char** argv) {
     dds::Topic<msg::GaitStatePubSubType> st(participant, dds::kGaitStateTopic);
     dds::Topic<msg::GaitEventsPubSubType> ev(participant, dds::kGaitEventsTopic);
     dds::Topic<msg::ServiceStatusPubSubType> ss(participant, dds::kServiceStatusTopic);
-    dds::Reader<msg::GaitStatePubSubType> state_reader(st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
-      if (!measuring) return;
-      std::lock_guard<std::mutex> lock(mutex);
-      SubjectStats& sub = subjects[s.subject_id().to_string()];
+    // One estimate (GaitState, or with --no-states the GaitEvents made from it) against the
+    // capacity criterion; `publish_ns` is when it was written, by the estimator or prediction.
+    auto count_step = [&](SubjectStats& sub, bool bridged, bool locked, std::uint64_t joint_seq, std::int64_t publish_ns,
+                          std::int64_t joint_publish_ns) {
       ++sub.states;
-      if (s.bridging_gap()) {
+      if (bridged) {
         ++sub.bridged;
         return;
       }
-      if (!s.locked()) ++sub.unlocked;
-      const std::int64_t lat = s.publish_mono_ns() - s.joint_publish_mono_ns();
+      if (!locked) ++sub.unlocked;
+      const std::int64_t lat = publish_ns - joint_publish_ns;
       state_latency.push_back(lat);
       if (lat > period_ns) ++sub.late;
-      if (sub.last_joint_seq != 0 && s.joint_seq() > sub.last_joint_seq + static_cast<std::uint64_t>(decimation)) {
-        sub.missing += (s.joint_seq() - sub.last_joint_seq) / static_cast<std::uint64_t>(decimation) - 1;
+      if (sub.last_joint_seq != 0 && joint_seq > sub.last_joint_seq + static_cast<std::uint64_t>(decimation)) {
+        sub.missing += (joint_seq - sub.last_joint_seq) / static_cast<std::uint64_t>(decimation) - 1;
       }
-      if (sub.first_joint_seq == 0) sub.first_joint_seq = s.joint_seq();
-      sub.last_joint_seq = std::max(sub.last_joint_seq, s.joint_seq());
-    });
+      if (sub.first_joint_seq == 0) sub.first_joint_seq = joint_seq;
+      sub.last_joint_seq = std::max(sub.last_joint_seq, joint_seq);
+    };
+    std::unique_ptr<dds::Reader<msg::GaitStatePubSubType>> state_reader;
+    if (!no_states) {
+      state_reader = std::make_unique<dds::Reader<msg::GaitStatePubSubType>>(
+          st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
+            if (!measuring) return;
+            std::lock_guard<std::mutex> lock(mutex);
+            count_step(subjects[s.subject_id().to_string()], s.bridging_gap(), s.locked(), s.joint_seq(),
+                       s.publish_mono_ns(), s.joint_publish_mono_ns());
+          });
+    }
     dds::Reader<msg::GaitEventsPubSubType> events_reader(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
       const std::int64_t now = svc::mono_ns();
-      if (!measuring || e.bridging_gap()) return;
+      if (!measuring) return;
       std::lock_guard<std::mutex> lock(mutex);
       SubjectStats& sub = subjects[e.subject_id().to_string()];
+      if (no_states) count_step(sub, e.bridging_gap(), e.locked(), e.joint_seq(), e.publish_mono_ns(), e.joint_publish_mono_ns());
+      if (e.bridging_gap()) return;
       ++sub.events;
       e2e.push_back(now - e.joint_publish_mono_ns());
       // Just before this arrival the controller held the previous estimate: its age then.
