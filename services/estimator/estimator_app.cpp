@@ -45,7 +45,8 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
 
   int workers = config_.workers;
   if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  pool_ = std::make_unique<WorkerPool>(workers, static_cast<std::size_t>(config_.max_subjects) + 1, watchdog_, 1);
+  pool_ = std::make_unique<WorkerPool>(workers, static_cast<std::size_t>(config_.max_subjects) + 1, watchdog_, 1,
+                                       config_.max_steps_per_s);
 
   joint_topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
   auto callback = [this](msg::JointState&& s, const dds::fdds::SampleInfo&) { on_sample(std::move(s)); };
@@ -79,9 +80,11 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   }
   ctx_.log->info("sensed events on '{}' ({}); outside {} s of a subject's joint stamps: clock mismatch",
                  dds::kSensedEventTopic, event_reader_->qos_source(), config_.event_clock_window_s);
-  ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject; shard: {}; domain {}", workers,
-                 config_.max_subjects, config_.rate_hz, filter.empty() ? "all subjects" : filter,
-                 config_.common.domain_id);
+  ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject, {}; shard: {}; domain {}", workers,
+                 config_.max_subjects, config_.rate_hz,
+                 config_.max_steps_per_s > 0 ? "at most " + std::to_string(config_.max_steps_per_s) + " steps/s"
+                                             : std::string("no step budget"),
+                 filter.empty() ? "all subjects" : filter, config_.common.domain_id);
 }
 
 EstimatorApp::~EstimatorApp() {

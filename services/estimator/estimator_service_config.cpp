@@ -13,6 +13,8 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
                "Steps per second and subject; faster inputs are decimated (mhe sample time = 1/rate)");
   s.add_int("estimator.max_subjects", &c.max_subjects, 1, 4096, "subjects", "Subjects served at once; more are rejected (subject_limit)");
   s.add_int("estimator.workers", &c.workers, 0, 64, "threads", "Worker threads; 0 = one per core");
+  s.add_double("estimator.max_steps_per_s", &c.max_steps_per_s, 0.0, 1e7, "steps/s",
+               "MHE steps started per second, all subjects together; above it every subject is decimated evenly (0 = no limit)");
   s.add_int("estimator.inbox_depth", &c.inbox_depth, 1, 1024, "samples", "Queued samples per subject before the oldest is dropped");
   s.add_double("estimator.bridge_max_s", &c.bridge_max_s, 0.0, 10.0, "s",
                "Bridge sensor gaps by prediction for at most this long after the last locked estimate (0 = never)");

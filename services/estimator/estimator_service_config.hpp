@@ -21,6 +21,7 @@ struct EstimatorServiceConfig {
   int max_subjects = 256;        ///< subjects served at once; 1..4096
   int workers = 0;               ///< worker threads; 0 = one per core
   int inbox_depth = 16;          ///< queued samples per subject before the oldest is dropped
+  double max_steps_per_s = 0.0;  ///< G31: steps started per second, all subjects; 0 = no limit
   /// Bridge a sensor gap by prediction for at most this long after the last locked
   /// estimate, s (0 = never bridge). 0..10.
   double bridge_max_s = 1.0;

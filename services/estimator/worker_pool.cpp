@@ -6,8 +6,9 @@
 
 namespace gaitcast::estimator {
 
-WorkerPool::WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot)
-    : ring_(capacity), watchdog_(watchdog) {
+WorkerPool::WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot,
+                       double max_steps_per_s)
+    : ring_(capacity), budget_(max_steps_per_s), watchdog_(watchdog) {
   if (threads < 1 || first_slot + threads > svc::StallWatchdog::kMaxThreads) {
     throw std::invalid_argument("WorkerPool: 1..63 threads");
   }
@@ -39,6 +40,12 @@ void WorkerPool::run(int watchdog_slot) {
       ready_.wait(lock, [this] { return stopping_ || ring_.size() > 0; });
       slot = ring_.pop();
       if (!slot) return;  // stopping and nothing left
+    }
+    // Over budget: wait for this turn's instant. The subject's samples arriving meanwhile
+    // supersede the queued ones, so the step is still on its newest (G31).
+    if (!budget_.unlimited()) {
+      const std::int64_t start = budget_.book(svc::mono_ns());
+      if (start > svc::mono_ns()) svc::sleep_until_mono_ns(start);
     }
     watchdog_.begin(watchdog_slot, svc::mono_ns());
     const bool more = slot->drain();

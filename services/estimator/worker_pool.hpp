@@ -17,6 +17,7 @@
 
 #include "common/stall_watchdog.hpp"
 #include "estimator/ready_ring.hpp"
+#include "estimator/step_budget.hpp"
 #include "estimator/subject_slot.hpp"
 
 namespace gaitcast::estimator {
@@ -24,8 +25,9 @@ namespace gaitcast::estimator {
 class WorkerPool {
  public:
   /// `threads` >= 1; `capacity` = the most slots that can be waiting at once. Worker i reports
-  /// to watchdog slot first_slot + i.
-  WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot);
+  /// to watchdog slot first_slot + i. `max_steps_per_s` > 0 paces the turns (StepBudget).
+  WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot,
+             double max_steps_per_s = 0.0);
   /// Lets queued work finish, then joins the threads.
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
@@ -41,6 +43,7 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable ready_;
   ReadyRing ring_;
+  StepBudget budget_;
   bool stopping_ = false;
   svc::StallWatchdog& watchdog_;
   std::vector<std::thread> threads_;

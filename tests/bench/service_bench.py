@@ -45,7 +45,9 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime + stime
 
 
-def run_case(args, model, work, domain, subjects, rate, transports, workers):
+def run_case(args, model, work, domain, subjects, rate, transports, workers, extra=0, extra_s=0.0):
+    """`extra` more subjects (a second bridge, prefix x) for the first warmup + extra_s seconds;
+    then the window starts 2 s after they stopped (recovery from an overload)."""
     b = args.build + "/bin"
     common = ["--domain", str(domain), "--set", f"dds.transports={transports}", "--log-level", "warn"]
     logs = {}
@@ -60,16 +62,21 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
     start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
     start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common)
     time.sleep(1.0)
-    total = args.warmup + args.duration + 1.0
+    warmup = args.warmup + 0.5 + (extra_s + 2.0 if extra else 0.0)
+    total = warmup + args.duration + 0.5
     start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(subjects), "--rate", str(rate),
                      "--duration", str(total), "--set", "bridge.wait_for_readers=1",
                      "--set", f"bridge.stagger_slots={args.stagger}"] + common)
+    if extra:
+        start("bridge-extra", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(extra), "--rate", str(rate),
+                               "--duration", str(args.warmup + extra_s), "--set", "bridge.wait_for_readers=1",
+                               "--set", "synthetic.prefix=x", "--set", f"bridge.stagger_slots={args.stagger}"] + common)
     probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
-                              str(args.warmup + 0.5), "--duration", str(args.duration), "--decimation",
+                              str(warmup), "--duration", str(args.duration), "--decimation",
                               str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)]
                              + (["--no-states"] if args.events_only else []),
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
-    time.sleep(args.warmup + 0.5)
+    time.sleep(warmup)
     procs["probe"] = probe
     cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
     t0 = time.monotonic()
@@ -80,7 +87,7 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers):
     out, _ = probe.communicate(timeout=30)
     exits = {}
     procs["bridge"].wait(timeout=total + 30)
-    for n in ("estimator", "prediction", "bridge"):
+    for n in ("estimator", "prediction", "bridge") + (("bridge-extra",) if extra else ()):
         procs[n].terminate()
         try:
             exits[n] = procs[n].wait(timeout=20)
@@ -106,6 +113,9 @@ def status_rate_delta(r, key, field, duration):
     return round((b[field] - a[field]) / ((b["stamp_ns"] - a["stamp_ns"]) * 1e-9) * duration)
 
 
+HEALTH = ["starting", "ok", "degraded", "failed", "stopping"]  # msg::HealthState
+
+
 def capacity_row(n, transports, workers, r, duration):
     est = r["status"].get("estimator/main", {})
     return {"subjects": n, "transports": transports, "workers": workers,
@@ -115,7 +125,7 @@ def capacity_row(n, transports, workers, r, duration):
             "min_subject_rate_hz": round(r["min_subject_rate_hz"], 2),
             "max_estimate_age_ms": round(r["max_estimate_age_ms"], 2),
             "e2e_p50_ms": round(r["e2e_p50_us"] / 1000, 3), "e2e_p99_ms": round(r["e2e_p99_us"] / 1000, 3),
-            "estimator_step_p99_us": est.get("latency_p99_us", 0), "estimator_health": est.get("health"),
+            "estimator_step_p99_us": est.get("latency_p99_us", 0), "estimator_health": HEALTH[est["health"]] if "health" in est else None,
             "estimator_detail": est.get("detail"), "cpu": r["cpu"], "status_first": r.get("first_status"),
             "status_last": r.get("status")}
 
@@ -146,13 +156,17 @@ def main():
                    help="run every process at this nice value (e.g. -10 on a host shared with other load)")
     p.add_argument("--stagger", type=int, default=1, help="bridge.stagger_slots (1 = all subjects at once)")
     p.add_argument("--json", help="also write the rows to this file (see above)")
+    p.add_argument("--recovery", default="",
+                   help="TOTAL,REMAINING: TOTAL subjects for --overload-s s, then REMAINING; the window starts 2 s "
+                        "after the load dropped (rows under 'recovery': is everyone at full rate again?)")
+    p.add_argument("--overload-s", type=float, default=10.0, help="overload phase of --recovery, s (after the warm-up)")
     p.add_argument("--events-only", action="store_true",
                    help="the probe reads GaitEvents, not GaitState: a step counts as estimated when its GaitEvents "
                         "arrive, late when the prediction service published them > 10 ms after the JointState "
                         "(above ~3000 states/s the probe's GaitState reader itself fell behind)")
     args = p.parse_args()
     rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "load": os.getloadavg()[0],
-            "events_only": args.events_only, "latency": [], "capacity": []}
+            "events_only": args.events_only, "latency": [], "capacity": [], "recovery": []}
 
     def save():
         if args.json:
@@ -197,6 +211,28 @@ def main():
                       f"{row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | {row['estimator_step_p99_us']:.0f} | "
                       f"{cpu.get('estimator', 0):.0%} | {cpu.get('prediction', 0):.0%} | {cpu.get('bridge', 0):.0%} |",
                       flush=True)
+            print()
+        if args.recovery:
+            total, remaining = (int(x) for x in args.recovery.split(","))
+            print(f"## Recovery: {total} subjects for {args.overload_s:.0f} s, then {remaining}; measured from 2 s "
+                  f"after the drop ({transports})\n")
+            print("| subjects | offered | estimated | missed (late + never) | shed | min subject Hz | max age ms | "
+                  "e2e p50 ms | e2e p99 ms | estimator health, detail |")
+            print("|---|---|---|---|---|---|---|---|---|---|")
+            r = run_case(args, model, work, domain, remaining, 100, transports, args.workers, total - remaining,
+                         args.overload_s)
+            domain += 1
+            row = capacity_row(remaining, transports, args.workers, r, args.duration)
+            row["overloaded_with"] = total
+            row["overload_s"] = args.overload_s
+            rows["recovery"].append(row)
+            save()
+            first = (r.get("first_status") or {}).get("estimator/main", {})
+            print(f"| {total} -> {remaining} | {row['offered_steps']} | {row['estimated_steps']} | "
+                  f"{row['missed_late'] + row['missed_never']} ({row['missed_late']} + {row['missed_never']}) | "
+                  f"{row['shed']} | {row['min_subject_rate_hz']:.1f} | {row['max_estimate_age_ms']:.0f} | "
+                  f"{row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | first {HEALTH[first.get('health', 0)]} "
+                  f"'{first.get('detail')}', last {row['estimator_health']} '{row['estimator_detail']}' |", flush=True)
             print()
 
 

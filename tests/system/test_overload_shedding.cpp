@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "estimator/ready_ring.hpp"
+#include "estimator/step_budget.hpp"
 #include "estimator/subject_slot.hpp"
 #include "model_fixture.hpp"
 
@@ -169,6 +170,31 @@ TEST_F(Shedding, OverloadDecimatesEverySubjectEvenlyWithFreshSamplesAndRecovers)
   for (int t = 0; t < 50; ++t) tick(++seq, kSubjects * 2);
   EXPECT_EQ(shared_.shed.load(), shed_after);
   EXPECT_EQ(shared_.steps.load() - steps_after, static_cast<std::uint64_t>(kSubjects * 50));
+}
+
+TEST(StepBudget, PacesStepsToTheBudgetAfterABurstAndIsFreeWhenUnlimited) {
+  StepBudget unlimited(0.0);
+  EXPECT_TRUE(unlimited.unlimited());
+  EXPECT_EQ(unlimited.book(123), 123);
+  StepBudget budget(1000.0, 0.01);  // 1 ms apart, a 10 ms burst
+  const std::int64_t t0 = 5'000'000'000;
+  // Two workers asking as fast as they can for 1 s: each starts at its booked instant.
+  std::int64_t now = t0;
+  int started = 0, immediate = 0;
+  while (now < t0 + 1'000'000'000) {
+    const std::int64_t start = budget.book(now);
+    if (start <= now) ++immediate;
+    now = std::max(now, start);
+    ++started;
+  }
+  EXPECT_EQ(immediate, 11);  // the burst: 10 ms of budget at once, then paced
+  EXPECT_LE(started, 1000 + 11);
+  EXPECT_GE(started, 1000);
+  // After a quiet spell the burst is available again, not the whole spell's budget.
+  now += 5'000'000'000;
+  immediate = 0;
+  for (int i = 0; i < 100; ++i) immediate += budget.book(now) <= now ? 1 : 0;
+  EXPECT_EQ(immediate, 11);
 }
 
 }  // namespace
