@@ -231,11 +231,13 @@ void EstimatorApp::publish_status() {
   shed_seen_ = shed;
   steps_seen_ = steps;
   status_ns_ = now;
+  // A few shed samples are a scheduling hiccup (counted all the same); 1 % of the due steps is load.
+  const bool overloaded = shed_period > 0 && shed_period * 100 >= shed_period + steps_period;
   const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns ||
-                        shed_period > 0;
+                        overloaded;
   r.health = degraded ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
   r.detail.clear();
-  if (shed_period > 0) {
+  if (overloaded) {
     const double rate = period_s > 0 ? static_cast<double>(shed_period) / period_s : 0.0;
     const double share = 100.0 * static_cast<double>(shed_period) / static_cast<double>(shed_period + steps_period);
     r.detail = "overload: shedding " + std::to_string(std::llround(rate)) + " steps/s (" +

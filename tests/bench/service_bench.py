@@ -59,41 +59,59 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers, ext
             cmd = ["nice", "-n", str(args.nice)] + cmd
         procs[name] = subprocess.Popen(cmd, stdout=logs[name], stderr=subprocess.STDOUT, env=loopback_env())
 
-    start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
-    start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common)
-    time.sleep(1.0)
-    warmup = args.warmup + 0.5 + (extra_s + 2.0 if extra else 0.0)
-    total = warmup + args.duration + 0.5
-    start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(subjects), "--rate", str(rate),
-                     "--duration", str(total), "--set", "bridge.wait_for_readers=1",
-                     "--set", f"bridge.stagger_slots={args.stagger}"] + common)
-    if extra:
-        start("bridge-extra", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(extra), "--rate", str(rate),
-                               "--duration", str(args.warmup + extra_s), "--set", "bridge.wait_for_readers=1",
-                               "--set", "synthetic.prefix=x", "--set", f"bridge.stagger_slots={args.stagger}"] + common)
-    probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
-                              str(warmup), "--duration", str(args.duration), "--decimation",
-                              str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)]
-                             + (["--no-states"] if args.events_only else []),
-                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
-    time.sleep(warmup)
-    procs["probe"] = probe
-    cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items()}
-    t0 = time.monotonic()
-    time.sleep(max(args.duration - 0.3, 0.1))  # CPU read while the probe still measures
-    elapsed = time.monotonic() - t0
-    cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / elapsed for n, p in procs.items() if p.poll() is None}
-    del procs["probe"]
-    out, _ = probe.communicate(timeout=30)
-    exits = {}
-    procs["bridge"].wait(timeout=total + 30)
-    for n in ("estimator", "prediction", "bridge") + (("bridge-extra",) if extra else ()):
-        procs[n].terminate()
-        try:
-            exits[n] = procs[n].wait(timeout=20)
-        except subprocess.TimeoutExpired:  # must not happen: the services cut a hung shutdown at 10 s
-            procs[n].kill()
-            exits[n] = "killed"
+    try:
+        start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
+        start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common
+              + [a for kv in args.estimator_set for a in ("--set", kv)])
+        time.sleep(1.0)
+        warmup = args.warmup + 0.5 + (extra_s + 120.0 if extra else 0.0)  # with extra: --start-file starts it
+        total = warmup + args.duration + 0.5 + (extra_s + 60.0 if extra else 0.0)  # with extra: stopped by us
+        start("bridge", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(subjects), "--rate", str(rate),
+                         "--duration", str(total), "--set", "bridge.wait_for_readers=1",
+                         "--set", f"bridge.stagger_slots={args.stagger}"] + common)
+        if extra:
+            start("bridge-extra", [f"{b}/gaitcast-encoder-bridge", "--synthetic", str(extra), "--rate", str(rate),
+                                   "--duration", str(args.warmup + extra_s), "--set", "bridge.wait_for_readers=1",
+                                   "--set", "synthetic.prefix=x", "--set", "service.instance=extra",
+                                   "--set", f"bridge.stagger_slots={args.stagger}"] + common)
+            # Its duration runs from its first sample (start-up, discovery): wait for its end, then
+            # measure from 2 s after it.
+        start_file = os.path.join(work, f"start-{domain}")
+        probe = subprocess.Popen((["nice", "-n", str(args.nice)] if args.nice else []) + [f"{b}/gaitcast-service-probe", "--domain", str(domain), "--warmup",
+                                  str(warmup), "--duration", str(args.duration), "--decimation",
+                                  str(int(round(rate / 100))), "--transports", transports, "--subjects", str(subjects)]
+                                 + (["--no-states"] if args.events_only else [])
+                                 + (["--prefix", "synth", "--start-file", start_file] if extra else []),
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=loopback_env())
+        if extra:
+            procs["bridge-extra"].wait(timeout=args.warmup + extra_s + 120)
+            time.sleep(2.0)
+            open(start_file, "w").close()
+        else:
+            time.sleep(warmup)
+        procs["probe"] = probe
+        cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items() if p.poll() is None}
+        t0 = time.monotonic()
+        time.sleep(max(args.duration - 0.3, 0.1))  # CPU read while the probe still measures
+        elapsed = time.monotonic() - t0
+        cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / elapsed for n, p in procs.items() if n in cpu0 and p.poll() is None}
+        del procs["probe"]
+        out, _ = probe.communicate(timeout=30)
+        exits = {}
+        if not extra:
+            procs["bridge"].wait(timeout=total + 30)
+        for n in ("estimator", "prediction", "bridge") + (("bridge-extra",) if extra else ()):
+            procs[n].terminate()
+            try:
+                exits[n] = procs[n].wait(timeout=20)
+            except subprocess.TimeoutExpired:  # must not happen: the services cut a hung shutdown at 10 s
+                procs[n].kill()
+                exits[n] = "killed"
+    except BaseException:  # never leave services running on the domain
+        for pr in list(procs.values()) + ([probe] if "probe" in locals() else []):
+            if pr.poll() is None:
+                pr.kill()
+        raise
     for f in logs.values():
         f.close()
     result = json.loads(out)
@@ -130,6 +148,24 @@ def capacity_row(n, transports, workers, r, duration):
             "status_last": r.get("status")}
 
 
+def recovery_time(series):
+    """From the services' own status: the extra bridge's STOPPING status (the load drop) to the end
+    of the estimator's first status period from which on it shed < 1 % of what it published (1 s steps)."""
+    drop = [e["t_s"] for e in series.get("encoder-bridge/extra", []) if e["health"] == HEALTH.index("stopping")]
+    est = series.get("estimator/main", [])
+    if not drop or len(est) < 2:
+        return None
+    recovered = None
+    for prev, e in zip(est, est[1:]):
+        if e["t_s"] <= drop[0]:
+            continue
+        if (e["dropped"] - prev["dropped"]) * 100 < max(e["published"] - prev["published"], 1):
+            recovered = recovered if recovered is not None else e["t_s"]
+        else:
+            recovered = None
+    return None if recovered is None else round(recovered - drop[0], 2)
+
+
 def latency_row(rate, transports, r):
     return {"rate_hz": rate, "transports": transports, "events": r["events"],
             "e2e_p50_ms": round(r["e2e_p50_us"] / 1000, 3), "e2e_p99_ms": round(r["e2e_p99_us"] / 1000, 3),
@@ -156,6 +192,8 @@ def main():
                    help="run every process at this nice value (e.g. -10 on a host shared with other load)")
     p.add_argument("--stagger", type=int, default=1, help="bridge.stagger_slots (1 = all subjects at once)")
     p.add_argument("--json", help="also write the rows to this file (see above)")
+    p.add_argument("--estimator-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="extra estimator setting (repeatable), e.g. estimator.max_steps_per_s=6000")
     p.add_argument("--recovery", default="",
                    help="TOTAL,REMAINING: TOTAL subjects for --overload-s s, then REMAINING; the window starts 2 s "
                         "after the load dropped (rows under 'recovery': is everyone at full rate again?)")
@@ -166,6 +204,7 @@ def main():
                         "(above ~3000 states/s the probe's GaitState reader itself fell behind)")
     args = p.parse_args()
     rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "load": os.getloadavg()[0],
+            "estimator_set": args.estimator_set,
             "events_only": args.events_only, "latency": [], "capacity": [], "recovery": []}
 
     def save():
@@ -217,21 +256,23 @@ def main():
             print(f"## Recovery: {total} subjects for {args.overload_s:.0f} s, then {remaining}; measured from 2 s "
                   f"after the drop ({transports})\n")
             print("| subjects | offered | estimated | missed (late + never) | shed | min subject Hz | max age ms | "
-                  "e2e p50 ms | e2e p99 ms | estimator health, detail |")
-            print("|---|---|---|---|---|---|---|---|---|---|")
+                  "e2e p50 ms | e2e p99 ms | shed < 1 % after s | estimator health, detail |")
+            print("|---|---|---|---|---|---|---|---|---|---|---|")
             r = run_case(args, model, work, domain, remaining, 100, transports, args.workers, total - remaining,
                          args.overload_s)
             domain += 1
             row = capacity_row(remaining, transports, args.workers, r, args.duration)
             row["overloaded_with"] = total
             row["overload_s"] = args.overload_s
+            row["status_series"] = r.get("status_series")
+            row["recovered_after_s"] = recovery_time(r.get("status_series") or {})
             rows["recovery"].append(row)
             save()
             first = (r.get("first_status") or {}).get("estimator/main", {})
             print(f"| {total} -> {remaining} | {row['offered_steps']} | {row['estimated_steps']} | "
                   f"{row['missed_late'] + row['missed_never']} ({row['missed_late']} + {row['missed_never']}) | "
                   f"{row['shed']} | {row['min_subject_rate_hz']:.1f} | {row['max_estimate_age_ms']:.0f} | "
-                  f"{row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | first {HEALTH[first.get('health', 0)]} "
+                  f"{row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | {row['recovered_after_s']} | first {HEALTH[first.get('health', 0)]} "
                   f"'{first.get('detail')}', last {row['estimator_health']} '{row['estimator_detail']}' |", flush=True)
             print()
 

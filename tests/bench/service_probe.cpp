@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -64,6 +65,9 @@ int run(int argc, char** argv) {
   app.add_flag("--no-states", no_states,
                "Judge steps by the GaitEvents (published by the prediction service) and read no GaitState: "
                "at thousands of states per second this probe's own reader fell behind (issue 13)");
+  std::string prefix, start_file;
+  app.add_option("--start-file", start_file, "Start measuring when this file exists (--warmup is then the latest start)");
+  app.add_option("--prefix", prefix, "Count only subjects whose id starts with this (others are load)");
   app.add_option("--subjects", expected, "Subjects expected: fewer seen makes min_subject_rate_hz 0");
   app.add_option("--transports", transports)->check(CLI::IsMember({"udp", "udp+shm"}));
   CLI11_PARSE(app, argc, argv);
@@ -72,7 +76,8 @@ int run(int argc, char** argv) {
   std::mutex mutex;
   std::map<std::string, SubjectStats> subjects;
   std::vector<std::int64_t> e2e, state_latency;
-  std::map<std::string, nlohmann::json> statuses, first_statuses;
+  std::map<std::string, nlohmann::json> statuses, first_statuses, series;
+  const std::int64_t probe_start_ns = svc::mono_ns();
   std::atomic<bool> measuring{false};
   const auto period_ns = static_cast<std::int64_t>(period_ms * 1e6);
   {
@@ -107,7 +112,7 @@ int run(int argc, char** argv) {
     if (!no_states) {
       state_reader = std::make_unique<dds::Reader<msg::GaitStatePubSubType>>(
           st, dds::StreamKind::kEstimate, [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
-            if (!measuring) return;
+            if (!measuring || s.subject_id().to_string().rfind(prefix, 0) != 0) return;
             std::lock_guard<std::mutex> lock(mutex);
             count_step(subjects[s.subject_id().to_string()], s.bridging_gap(), s.locked(), s.joint_seq(),
                        s.publish_mono_ns(), s.joint_publish_mono_ns());
@@ -115,7 +120,7 @@ int run(int argc, char** argv) {
     }
     dds::Reader<msg::GaitEventsPubSubType> events_reader(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
       const std::int64_t now = svc::mono_ns();
-      if (!measuring) return;
+      if (!measuring || e.subject_id().to_string().rfind(prefix, 0) != 0) return;
       std::lock_guard<std::mutex> lock(mutex);
       SubjectStats& sub = subjects[e.subject_id().to_string()];
       if (no_states) count_step(sub, e.bridging_gap(), e.locked(), e.joint_seq(), e.publish_mono_ns(), e.joint_publish_mono_ns());
@@ -131,11 +136,22 @@ int run(int argc, char** argv) {
       j["stamp_ns"] = s.stamp_ns();
       const std::string key = s.service().to_string() + "/" + s.instance().to_string();
       std::lock_guard<std::mutex> lock(mutex);
+      series[key].push_back({{"t_s", static_cast<double>(s.stamp_ns() - probe_start_ns) * 1e-9}, {"health", j["health"]},
+                             {"subjects", j["subjects"]}, {"dropped", j["dropped"]}, {"published", j["published"]},
+                             {"measuring", measuring.load()}});
       if (!measuring) return;
       if (!first_statuses.count(key)) first_statuses[key] = j;
       statuses[key] = j;
     });
-    std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
+    if (start_file.empty()) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
+    } else {
+      // Started by the caller (e.g. 2 s after a load drop), at the latest after --warmup.
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(warmup);
+      while (std::chrono::steady_clock::now() < deadline && !std::filesystem::exists(start_file)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
     measuring = true;
     std::this_thread::sleep_for(std::chrono::duration<double>(duration));
     {
@@ -176,6 +192,7 @@ int run(int argc, char** argv) {
   out["min_subject_rate_hz"] = subjects.empty() ? 0.0 : min_rate;
   out["max_estimate_age_ms"] = static_cast<double>(max_age) * 1e-6;
   out["first_status"] = first_statuses;
+  out["status_series"] = series;  // every status received, t_s from the probe's start
   out["states"] = states;
   out["events"] = events;
   out["bridged"] = bridged;
