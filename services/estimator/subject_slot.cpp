@@ -50,7 +50,7 @@ bool SubjectSlot::post_tick(std::int64_t now_mono_ns) {
   return true;
 }
 
-bool SubjectSlot::drain() {
+bool SubjectSlot::drain(bool others_waiting) {
   if (!estimator_) {
     // Built here, not in the listener: construction sizes every workspace. The settings were
     // validated at start-up, so this does not throw for them.
@@ -78,7 +78,7 @@ bool SubjectSlot::drain() {
         head_ = (head_ + 1) % inbox_.size();
         --count_;
         // Ticks are queued only into an empty inbox: what follows a sample is a sample.
-        superseded_ = count_ > 0;
+        superseded_ = others_waiting && count_ > 0;
       }
     }
     stepped_ = false;

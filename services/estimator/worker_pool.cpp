@@ -35,11 +35,13 @@ void WorkerPool::schedule(std::shared_ptr<SubjectSlot> slot) {
 void WorkerPool::run(int watchdog_slot) {
   for (;;) {
     std::shared_ptr<SubjectSlot> slot;
+    bool others_waiting = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       ready_.wait(lock, [this] { return stopping_ || ring_.size() > 0; });
       slot = ring_.pop();
       if (!slot) return;  // stopping and nothing left
+      others_waiting = ring_.size() > 0;  // G31: shed superseded samples only then
     }
     // Over budget: wait for this turn's instant. The subject's samples arriving meanwhile
     // supersede the queued ones, so the step is still on its newest (G31).
@@ -48,7 +50,7 @@ void WorkerPool::run(int watchdog_slot) {
       if (start > svc::mono_ns()) svc::sleep_until_mono_ns(start);
     }
     watchdog_.begin(watchdog_slot, svc::mono_ns());
-    const bool more = slot->drain();
+    const bool more = slot->drain(others_waiting);
     watchdog_.end(watchdog_slot);
     // Its turn is over: behind every subject already waiting (G31).
     if (more) schedule(std::move(slot));

@@ -28,6 +28,7 @@ prints one markdown table per experiment:
 import argparse
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -178,6 +179,8 @@ def fmt_us(x):
 
 
 def main():
+    # SIGTERM as an exception too, so run_case's handler stops the services it started.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--build", default="build")
     p.add_argument("--model", help="model file (default: train one on synthetic subjects)")

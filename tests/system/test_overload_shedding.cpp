@@ -73,7 +73,7 @@ class Shedding : public ::testing::Test {
     for (int i = 0; i < turns; ++i) {
       auto slot = ring_.pop();
       if (!slot) break;
-      if (slot->drain()) ring_.push(std::move(slot));
+      if (slot->drain(ring_.size() > 0)) ring_.push(std::move(slot));
     }
     ++tick_;
   }
@@ -94,7 +94,7 @@ TEST_F(Shedding, ABacklogIsOneStepOnTheNewestSampleAndTheRestCountedShed) {
   auto slot = add_subject("s01");
   EXPECT_TRUE(post(*slot, 1));  // idle slot: schedule it
   for (std::uint64_t seq = 2; seq <= 5; ++seq) EXPECT_FALSE(post(*slot, seq));
-  EXPECT_FALSE(slot->drain());  // nothing left after the step
+  EXPECT_FALSE(slot->drain(true));  // other subjects waiting: nothing left after the step
   ASSERT_EQ(published_["s01"].size(), 1u);
   EXPECT_EQ(published_["s01"][0].joint_seq, 5u);
   EXPECT_EQ(shared_.shed.load(), 4u);
@@ -106,13 +106,27 @@ TEST_F(Shedding, ABacklogIsOneStepOnTheNewestSampleAndTheRestCountedShed) {
   // A sample beyond the inbox (16) evicts the oldest: also shed, still one step.
   EXPECT_TRUE(post(*slot, 6));
   for (std::uint64_t seq = 7; seq <= 25; ++seq) EXPECT_FALSE(post(*slot, seq));
-  EXPECT_FALSE(slot->drain());
+  EXPECT_FALSE(slot->drain(true));
   ASSERT_EQ(published_["s01"].size(), 2u);
   EXPECT_EQ(published_["s01"][1].joint_seq, 25u);
   EXPECT_EQ(shared_.shed.load(), 4u + 19u);
   EXPECT_EQ(shared_.steps.load(), 2u);
   EXPECT_EQ(shared_.gaps.load(), 1u);  // the 4 evicted samples (6-9) never reached the estimator
   EXPECT_EQ(shared_.missing.load(), 4u);
+}
+
+TEST_F(Shedding, ALateBurstOfOneSubjectAloneIsSteppedInOrder) {
+  // Nobody else waits for a worker: stepping the backlog delays no one, and every sample
+  // enters the MHE window (SensorFaults.DelayedSamplesAreBridgedThenUsed end to end).
+  auto slot = add_subject("s01");
+  EXPECT_TRUE(post(*slot, 1));
+  for (std::uint64_t seq = 2; seq <= 5; ++seq) EXPECT_FALSE(post(*slot, seq));
+  int turns = 1;
+  while (slot->drain(false)) ++turns;  // one step per turn, requeued
+  EXPECT_EQ(turns, 5);
+  ASSERT_EQ(published_["s01"].size(), 5u);
+  for (std::uint64_t i = 0; i < 5; ++i) EXPECT_EQ(published_["s01"][i].joint_seq, i + 1);
+  EXPECT_EQ(shared_.shed.load(), 0u);
 }
 
 TEST_F(Shedding, WithinCapacityEverySampleIsStepped) {
