@@ -93,8 +93,8 @@ bool SubjectSlot::drain(bool others_waiting) {
     } catch (const std::exception&) {  // e.g. bad_alloc: drop this item, keep the subject alive
       shared_.internal_errors.fetch_add(1, std::memory_order_relaxed);
     }
-    if (stepped_) {
-      // One MHE step per turn (G31): the others waiting go first.
+    if (stepped_ && others_waiting) {
+      // One MHE step per turn while others wait (G31): they go first.
       std::lock_guard<std::mutex> lock(inbox_mutex_);
       if (count_ == 0 && event_count_ == 0) {
         scheduled_ = false;

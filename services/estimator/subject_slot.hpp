@@ -73,10 +73,10 @@ class SubjectSlot {
   /// dropped). True: schedule the slot.
   bool post_event(const msg::SensedGaitEvent& sample);
   /// Worker thread: processes the inbox (queued events first: they were stamped before the
-  /// samples still queued) until it is empty or one MHE step has been done. With
-  /// `others_waiting` (other subjects queued for a worker: overload), a due sample with a
-  /// newer one queued behind it is checked and counted but not stepped (shed, G31); without,
-  /// a backlog of this subject alone (a late burst) is stepped in order. True: more is queued
+  /// samples still queued) until it is empty, or, with `others_waiting` (other subjects queued
+  /// for a worker: overload), until one MHE step has been done; then a due sample with a newer
+  /// one queued behind it is checked and counted but not stepped (shed, G31). Without, a
+  /// backlog of this subject alone (a late burst) is stepped in order. True: more is queued
   /// and the slot stays scheduled: the caller queues it again, behind the others.
   bool drain(bool others_waiting = true);
 

@@ -121,9 +121,7 @@ TEST_F(Shedding, ALateBurstOfOneSubjectAloneIsSteppedInOrder) {
   auto slot = add_subject("s01");
   EXPECT_TRUE(post(*slot, 1));
   for (std::uint64_t seq = 2; seq <= 5; ++seq) EXPECT_FALSE(post(*slot, seq));
-  int turns = 1;
-  while (slot->drain(false)) ++turns;  // one step per turn, requeued
-  EXPECT_EQ(turns, 5);
+  EXPECT_FALSE(slot->drain(false));  // all in one turn
   ASSERT_EQ(published_["s01"].size(), 5u);
   for (std::uint64_t i = 0; i < 5; ++i) EXPECT_EQ(published_["s01"][i].joint_seq, i + 1);
   EXPECT_EQ(shared_.shed.load(), 0u);
