@@ -1,6 +1,7 @@
 #include "estimator/estimator_app.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -44,7 +45,8 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
 
   int workers = config_.workers;
   if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  pool_ = std::make_unique<WorkerPool>(workers, static_cast<std::size_t>(config_.max_subjects) + 1, watchdog_, 1);
+  pool_ = std::make_unique<WorkerPool>(workers, static_cast<std::size_t>(config_.max_subjects) + 1, watchdog_, 1,
+                                       config_.max_steps_per_s);
 
   joint_topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
   auto callback = [this](msg::JointState&& s, const dds::fdds::SampleInfo&) { on_sample(std::move(s)); };
@@ -78,9 +80,11 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   }
   ctx_.log->info("sensed events on '{}' ({}); outside {} s of a subject's joint stamps: clock mismatch",
                  dds::kSensedEventTopic, event_reader_->qos_source(), config_.event_clock_window_s);
-  ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject; shard: {}; domain {}", workers,
-                 config_.max_subjects, config_.rate_hz, filter.empty() ? "all subjects" : filter,
-                 config_.common.domain_id);
+  ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject, {}; shard: {}; domain {}", workers,
+                 config_.max_subjects, config_.rate_hz,
+                 config_.max_steps_per_s > 0 ? "at most " + std::to_string(config_.max_steps_per_s) + " steps/s"
+                                             : std::string("no step budget"),
+                 filter.empty() ? "all subjects" : filter, config_.common.domain_id);
 }
 
 EstimatorApp::~EstimatorApp() {
@@ -219,10 +223,28 @@ void EstimatorApp::publish_status() {
   r.overruns = shared_.overruns.load();
   r.published = shared_.published.load();
   r.latency = shared_.latency.take();
-  const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns;
+  // G31: shedding since the last status means more offered than the workers can step.
+  const std::int64_t now = svc::mono_ns();
+  const std::uint64_t shed = shared_.shed.load(), steps = shared_.steps.load();
+  const std::uint64_t shed_period = shed - shed_seen_, steps_period = steps - steps_seen_;
+  const double period_s = status_ns_ > 0 ? static_cast<double>(now - status_ns_) * 1e-9 : 0.0;
+  shed_seen_ = shed;
+  steps_seen_ = steps;
+  status_ns_ = now;
+  // A few shed samples are a scheduling hiccup (counted all the same); 1 % of the due steps is load.
+  const bool overloaded = shed_period > 0 && shed_period * 100 >= shed_period + steps_period;
+  const bool degraded = errors > 0 || shared_.publish_failures.load() > 0 || r.latency.p99_ns > shared_.period_ns ||
+                        overloaded;
   r.health = degraded ? msg::HEALTH_DEGRADED : msg::HEALTH_OK;
-  r.detail = std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
-             std::to_string(shared_.reinitializations.load()) + " re-initializations";
+  r.detail.clear();
+  if (overloaded) {
+    const double rate = period_s > 0 ? static_cast<double>(shed_period) / period_s : 0.0;
+    const double share = 100.0 * static_cast<double>(shed_period) / static_cast<double>(shed_period + steps_period);
+    r.detail = "overload: shedding " + std::to_string(std::llround(rate)) + " steps/s (" +
+               std::to_string(std::llround(share)) + " %); ";
+  }
+  r.detail += std::to_string(locked) + "/" + std::to_string(r.subjects) + " subjects locked, " +
+              std::to_string(shared_.reinitializations.load()) + " re-initializations";
   // Legs swapped (or a lock on the wrong leg): see SubjectSlot::check_half_cycle_jump.
   if (const auto jumps = shared_.half_cycle_jumps.load()) {
     r.detail += ", " + std::to_string(jumps) + " half-cycle phase jumps (legs swapped?)";

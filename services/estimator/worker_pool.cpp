@@ -6,8 +6,9 @@
 
 namespace gaitcast::estimator {
 
-WorkerPool::WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot)
-    : ring_(capacity + 1), watchdog_(watchdog) {
+WorkerPool::WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot,
+                       double max_steps_per_s)
+    : ring_(capacity), budget_(max_steps_per_s), watchdog_(watchdog) {
   if (threads < 1 || first_slot + threads > svc::StallWatchdog::kMaxThreads) {
     throw std::invalid_argument("WorkerPool: 1..63 threads");
   }
@@ -26,16 +27,7 @@ WorkerPool::~WorkerPool() {
 void WorkerPool::schedule(std::shared_ptr<SubjectSlot> slot) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (count_ == ring_.size()) {
-      // Cannot happen (each slot is queued at most once and the ring holds them all), but a
-      // lost slot would stall its subject forever: grow rather than drop.
-      std::vector<std::shared_ptr<SubjectSlot>> bigger(ring_.size() * 2);
-      for (std::size_t i = 0; i < count_; ++i) bigger[i] = std::move(ring_[(head_ + i) % ring_.size()]);
-      ring_ = std::move(bigger);
-      head_ = 0;
-    }
-    ring_[(head_ + count_) % ring_.size()] = std::move(slot);
-    ++count_;
+    ring_.push(std::move(slot));
   }
   ready_.notify_one();
 }
@@ -43,17 +35,25 @@ void WorkerPool::schedule(std::shared_ptr<SubjectSlot> slot) {
 void WorkerPool::run(int watchdog_slot) {
   for (;;) {
     std::shared_ptr<SubjectSlot> slot;
+    bool others_waiting = false;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      ready_.wait(lock, [this] { return stopping_ || count_ > 0; });
-      if (count_ == 0) return;  // stopping and nothing left
-      slot = std::move(ring_[head_]);
-      head_ = (head_ + 1) % ring_.size();
-      --count_;
+      ready_.wait(lock, [this] { return stopping_ || ring_.size() > 0; });
+      slot = ring_.pop();
+      if (!slot) return;  // stopping and nothing left
+      others_waiting = ring_.size() > 0;  // G31: shed superseded samples only then
+    }
+    // Over budget: wait for this turn's instant. The subject's samples arriving meanwhile
+    // supersede the queued ones, so the step is still on its newest (G31).
+    if (!budget_.unlimited()) {
+      const std::int64_t start = budget_.book(svc::mono_ns());
+      if (start > svc::mono_ns()) svc::sleep_until_mono_ns(start);
     }
     watchdog_.begin(watchdog_slot, svc::mono_ns());
-    slot->drain();
+    const bool more = slot->drain(others_waiting);
     watchdog_.end(watchdog_slot);
+    // Its turn is over: behind every subject already waiting (G31).
+    if (more) schedule(std::move(slot));
   }
 }
 
