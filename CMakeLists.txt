@@ -17,7 +17,8 @@ endif()
 set(GAITCAST_SANITIZE "none" CACHE STRING "Sanitizer build: none, address (ASan+UBSan) or thread (TSan)")
 set_property(CACHE GAITCAST_SANITIZE PROPERTY STRINGS none address thread)
 option(GAITCAST_BUILD_DDS "Build the Fast DDS services" ON)
-option(GAITCAST_BUILD_TESTS "Build tests and benchmarks" ON)
+# Tests only when gaitcast is the top-level project (not when a consumer add_subdirectory()s it).
+option(GAITCAST_BUILD_TESTS "Build tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
 # libFuzzer targets of tests/fuzz (deploy/fuzz). Clang only; everything is then compiled with
 # ASan+UBSan and libFuzzer's coverage instrumentation. Build them with --target gaitcast_fuzzers.
 option(GAITCAST_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
@@ -63,6 +64,7 @@ endif()
 # Executables land next to each other in build/bin so scripts find them in one place.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -71,7 +73,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Where the read-only shared data lives (tests skip when absent).
-set(GAITCAST_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding paper/, data/ and docs/")
+set(GAITCAST_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Folder holding paper/, data/ and docs/")
 
 if(GAITCAST_BUILD_DDS)
   # Found here, not in idl/, because imported targets are directory-scoped and common/dds,
@@ -83,6 +85,11 @@ if(GAITCAST_BUILD_DDS)
 endif()
 add_subdirectory(common)
 add_subdirectory(services)
+if(GAITCAST_BUILD_DDS)
+  # The client library for controllers (C++, C, Python), installed with its CMake package.
+  add_subdirectory(client)
+endif()
+include(cmake/install.cmake)
 
 if(GAITCAST_BUILD_TESTS)
   enable_testing()

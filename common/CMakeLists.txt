@@ -31,7 +31,10 @@ add_library(gaitcast_core STATIC
   data/synth_curves.cpp
   data/synth_subject.cpp
 )
-target_include_directories(gaitcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Installed as <gaitcast/gait/...>; "gait/..." (as inside this tree) works installed too.
+target_include_directories(gaitcast_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gaitcast>)
+set_target_properties(gaitcast_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(gaitcast_core PUBLIC Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 set_target_properties(gaitcast_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

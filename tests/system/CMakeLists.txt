@@ -41,6 +41,8 @@ gaitcast_add_system_test(test_restart)
 gaitcast_add_system_test(test_shards)
 gaitcast_add_system_test(test_clients)
 add_dependencies(test_clients gaitcast-controller-example)
+# The client library's tests use this folder's fixture and support library.
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/client ${CMAKE_CURRENT_BINARY_DIR}/../client)
 gaitcast_add_system_test(test_config)
 # Model/config file trust (issue 7 item 6): domain 230.
 gaitcast_add_system_test(test_file_trust)

@@ -1,0 +1,49 @@
+# `cmake --install build --prefix P`: executables, libraries, headers as <gaitcast/...>, the
+# CMake package (find_package(gaitcast CONFIG) gives gaitcast::client and gaitcast::core),
+# the Python module (client/CMakeLists.txt), DDS profiles, example configs and systemd units.
+include(CMakePackageConfigHelpers)
+set(GAITCAST_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gaitcast)
+
+set(gaitcast_programs gaitcast)
+if(GAITCAST_BUILD_DDS)
+  list(APPEND gaitcast_programs gaitcast-encoder-bridge gaitcast-estimator gaitcast-prediction
+       gaitcast-controller-example gaitcast-demo-logger gaitcast-controller-example-c)
+endif()
+install(TARGETS ${gaitcast_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+
+# The DDS-free core: static, with its headers under <gaitcast/gait/...> and <gaitcast/data/...>.
+install(TARGETS gaitcast_core EXPORT gaitcastCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+foreach(part gait data)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/${part} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitcast
+          COMPONENT dev FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+
+if(TARGET gaitcast_client)
+  install(EXPORT gaitcastTargets NAMESPACE gaitcast:: DESTINATION ${GAITCAST_CMAKE_DIR} COMPONENT dev)
+endif()
+install(EXPORT gaitcastCoreTargets NAMESPACE gaitcast:: DESTINATION ${GAITCAST_CMAKE_DIR} COMPONENT dev)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gaitcastConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/gaitcastConfig.cmake INSTALL_DESTINATION ${GAITCAST_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gaitcastConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gaitcastConfig.cmake ${PROJECT_BINARY_DIR}/gaitcastConfigVersion.cmake
+        DESTINATION ${GAITCAST_CMAKE_DIR} COMPONENT dev)
+
+set(GAITCAST_DATA_DIR ${CMAKE_INSTALL_DATADIR}/gaitcast)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/exo-labpc.xml
+              ${PROJECT_SOURCE_DIR}/deploy/profiles/discovery-server.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/secure.xml
+        DESTINATION ${GAITCAST_DATA_DIR}/profiles COMPONENT runtime)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/config/ DESTINATION ${GAITCAST_DATA_DIR}/config COMPONENT runtime)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/env/ DESTINATION ${GAITCAST_DATA_DIR}/env COMPONENT runtime)
+# The units name /usr/local/bin (a source install); installed, they name this prefix's bindir.
+file(GLOB gaitcast_units ${PROJECT_SOURCE_DIR}/deploy/systemd/*.service ${PROJECT_SOURCE_DIR}/deploy/systemd/*.target)
+install(CODE "
+  foreach(unit ${gaitcast_units})
+    file(READ \${unit} text)
+    string(REPLACE \"/usr/local/bin/\" \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/\" text \"\${text}\")
+    get_filename_component(name \${unit} NAME)
+    file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/\${name}\" \"\${text}\")
+    message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/\${name}\")
+  endforeach()" COMPONENT runtime)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/gaitcast.sysusers.conf DESTINATION lib/sysusers.d
+        RENAME gaitcast.conf COMPONENT runtime)

@@ -1,0 +1,10 @@
+cmake_minimum_required(VERSION 3.20)
+project(gaitcast_consumer C CXX)
+find_package(gaitcast CONFIG REQUIRED)
+add_executable(consumer_cpp consumer.cpp)
+target_link_libraries(consumer_cpp PRIVATE gaitcast::client)
+add_executable(consumer_c consumer.c)
+target_link_libraries(consumer_c PRIVATE gaitcast::client)
+# gaitcast::core (the DDS-free math core) links too: the same gait model file, in-process.
+add_executable(consumer_core consumer_core.cpp)
+target_link_libraries(consumer_core PRIVATE gaitcast::core)
