@@ -30,6 +30,11 @@ install(FILES ${PROJECT_BINARY_DIR}/gaitcastConfig.cmake ${PROJECT_BINARY_DIR}/g
         DESTINATION ${GAITCAST_CMAKE_DIR} COMPONENT dev)
 
 set(GAITCAST_DATA_DIR ${CMAKE_INSTALL_DATADIR}/gaitcast)
+install(FILES ${PROJECT_SOURCE_DIR}/services/examples/controller_example.cpp
+              ${PROJECT_SOURCE_DIR}/services/examples/controller_example.c
+        DESTINATION ${GAITCAST_DATA_DIR}/examples COMPONENT dev)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/services/examples/controller_example.py
+        DESTINATION ${GAITCAST_DATA_DIR}/examples COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/exo-labpc.xml
               ${PROJECT_SOURCE_DIR}/deploy/profiles/discovery-server.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/secure.xml
         DESTINATION ${GAITCAST_DATA_DIR}/profiles COMPONENT runtime)

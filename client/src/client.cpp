@@ -64,8 +64,8 @@ std::string default_client_id() {
   return "client-" + std::to_string(::getpid()) + "-" + std::to_string(next++);
 }
 
-/// The freshness rule shared by events and state (docs/client.md): absent, none yet, stale,
-/// then locked or not.
+/// The freshness rule shared by events and state (docs/method.md G50): absent, none yet,
+/// stale, then locked or not.
 template <class T>
 Result<T> judge(const std::optional<T>& latest, bool writer_matched, std::chrono::milliseconds stale_after,
                 const char* what) {

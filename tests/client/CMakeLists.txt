@@ -20,6 +20,6 @@ endif()
 add_test(NAME client_install
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/install-test
-          ${system_model_dir}/model.json ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} "${client_consumer_san}")
+          ${system_model_dir}/model.json ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} "${client_consumer_san}" "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(client_install PROPERTIES TIMEOUT 120 LABELS "client;deploy"
   FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}")

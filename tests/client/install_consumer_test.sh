@@ -4,11 +4,12 @@
 # installed services with the C++, C and Python consumers run against them (domain 123, no
 # profile: loopback-only QoS). Every process it starts is ended by pid.
 #
-#   install_consumer_test.sh BUILD_DIR CONSUMER_SRC WORK_DIR MODEL C_COMPILER CXX_COMPILER [SANITIZER_FLAGS]
+#   install_consumer_test.sh BUILD_DIR CONSUMER_SRC WORK_DIR MODEL C_COMPILER CXX_COMPILER [SANITIZER_FLAGS [LAUNCHER]]
+# LAUNCHER: the build's compiler launcher (ccache), which makes the consumer's rebuild cheap.
 # With SANITIZER_FLAGS (sanitizer builds) the consumers are compiled with them too and the
 # Python run is skipped (the interpreter would need the sanitizer runtime preloaded).
 set -euo pipefail
-build="$1"; src="$2"; work="$3"; model="$4"; cc="$5"; cxx="$6"; san="${7:-}"
+build="$1"; src="$2"; work="$3"; model="$4"; cc="$5"; cxx="$6"; san="${7:-}"; launcher="${8:-}"
 [ -s "$model" ] || { echo "FAIL: $model missing (fixture system_model)"; exit 1; }
 unset GAITCAST_DDS_PROFILE FASTRTPS_DEFAULT_PROFILES_FILE GAITCAST_DDS_TRANSPORTS
 export GAITCAST_DDS_DOMAIN=123
@@ -33,6 +34,7 @@ echo "installed in $(ms) ms"
 
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_C_COMPILER_LAUNCHER="$launcher" -DCMAKE_CXX_COMPILER_LAUNCHER="$launcher" \
   -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" >"$work/configure.log" 2>&1 \
   || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/build" -j2 >"$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
@@ -63,7 +65,10 @@ run consumer_cpp "$work/build/consumer_cpp" synth01 $domain
 run consumer_c "$work/build/consumer_c" synth01 $domain
 if [ -z "$san" ]; then
   run consumer_py env PYTHONPATH="$pydir" python3 "$src/consumer.py" synth01 $domain
+  # The installed examples: Python (events through a callback, service health) and C.
+  run example_py env PYTHONPATH="$pydir" python3 "$prefix/share/gaitcast/examples/controller_example.py" synth01 20 20
 else
   echo "python consumer skipped: sanitizer build ($san)"
 fi
+run example_c "$prefix/bin/gaitcast-controller-example-c" synth01 20 20
 echo "PASS: installed prefix, out-of-tree consumer (C++, C, Python) against the installed services"

@@ -121,7 +121,8 @@ TEST(Client, EventsFreshnessAndTimeoutsAgainstStandIns) {
   EXPECT_TRUE(wait_until([&] { return requests == 1; }, 5s));
   EXPECT_EQ(client->counters().timeouts, 1u);
 
-  // Async: the first times out on the request thread, the second is closed by the destructor.
+  // Async: the first times out on the request thread (or is closed, had the thread not picked it
+  // up before the destructor ran), the second is closed by the destructor.
   std::vector<gc::Status> async;
   std::mutex m;
   for (int i = 0; i < 2; ++i) {
@@ -130,10 +131,10 @@ TEST(Client, EventsFreshnessAndTimeoutsAgainstStandIns) {
       async.push_back(h.status);
     }, gc::kAngle, 300ms);
   }
-  std::this_thread::sleep_for(50ms);  // let the request thread pick the first one up
+  std::this_thread::sleep_for(50ms);  // not a wait for a condition: either outcome is checked below
   client.reset();
   ASSERT_EQ(async.size(), 2u);
-  EXPECT_EQ(async[0], gc::Status::kTimedOut);
+  EXPECT_TRUE(async[0] == gc::Status::kTimedOut || async[0] == gc::Status::kClosed) << to_string(async[0]);
   EXPECT_EQ(async[1], gc::Status::kClosed);
 }
 

@@ -153,7 +153,7 @@ struct Options {
   bool shared_memory = false;        ///< loopback QoS: UDP on 127.0.0.1 plus shared memory
   std::string client_id;             ///< reply filter id; empty: unique per Client
   std::chrono::milliseconds request_timeout{500};   ///< default horizon timeout
-  std::chrono::milliseconds stale_after{250};       ///< events/state older than this: kStale
+  std::chrono::milliseconds stale_after{250};       ///< events/state older than this: kStale (G50)
   std::chrono::milliseconds health_stale_after{3000};  ///< status is ~1 Hz
   /// Options with domain, profile and transports from GAITCAST_DDS_DOMAIN,
   /// GAITCAST_DDS_PROFILE and GAITCAST_DDS_TRANSPORTS (udp+shm), like the services.
