@@ -62,7 +62,7 @@ else()
 endif()
 
 # Executables land next to each other in build/bin so scripts find them in one place.
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -90,6 +90,7 @@ if(GAITCAST_BUILD_DDS)
   add_subdirectory(client)
 endif()
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(GAITCAST_BUILD_TESTS)
   enable_testing()

@@ -23,3 +23,12 @@ add_test(NAME client_install
           ${system_model_dir}/model.json ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} "${client_consumer_san}" "${CMAKE_CXX_COMPILER_LAUNCHER}")
 set_tests_properties(client_install PROPERTIES TIMEOUT 120 LABELS "client;deploy"
   FIXTURES_REQUIRED system_model ENVIRONMENT "${system_test_env}")
+
+# cpack -G DEB of this build: dependencies and contents of gaitcast and gaitcast-dev (no DDS).
+# Not in sanitizer builds: packages are made from plain builds, and its time (mostly
+# dpkg-shlibdeps reading dpkg's database) would count twice in CI.
+if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ)
+  add_test(NAME client_package
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package-test)
+  set_tests_properties(client_package PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS deploy)
+endif()
