@@ -9,3 +9,6 @@ target_link_libraries(gaitcast-demo-logger PRIVATE gaitcast_service_common CLI11
 # Installed next to libgaitcast_client (cmake/install.cmake).
 set_target_properties(gaitcast-controller-example gaitcast-controller-example-c PROPERTIES
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# Linked as C++: libgaitcast_client is C++, and clang's sanitizer builds link the C++ parts of
+# the UBSan runtime only into C++ links.
+set_target_properties(gaitcast-controller-example-c PROPERTIES LINKER_LANGUAGE CXX)

@@ -32,10 +32,13 @@ grep -q "ExecStart=$prefix/bin/gaitcast-estimator" "$prefix/lib/systemd/system/g
   || { echo "FAIL: the installed unit does not name $prefix/bin"; exit 1; }
 echo "installed in $(ms) ms"
 
+link_san="$san"
+# clang links UBSan's C++ runtime (which the library needs) into C links only when told.
+if [ -n "$san" ] && "$cc" --version 2>/dev/null | grep -q clang; then link_san="$san -fsanitize-link-c++-runtime"; fi
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_C_COMPILER_LAUNCHER="$launcher" -DCMAKE_CXX_COMPILER_LAUNCHER="$launcher" \
-  -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" >"$work/configure.log" 2>&1 \
+  -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$link_san" >"$work/configure.log" 2>&1 \
   || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/build" -j2 >"$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
 echo "consumer configured and built in $(ms) ms"

@@ -4,7 +4,7 @@
 // with the core library (same model, same samples).
 //
 // Domain ids 180-209 are reserved for these tests, one per TEST (tests/integration uses
-// 140-159, tests/deploy 160-179, benchmarks 220-229). 219 is test_sensed_events_dds (both its tests, RESOURCE_LOCK). The reliability tests of issue 7 use
+// 140-159, tests/deploy 160-179, tests/client 120-123, benchmarks 220-229). 219 is test_sensed_events_dds (both its tests, RESOURCE_LOCK). The reliability tests of issue 7 use
 // 204 and 206-209 (test_crashes), 210-218 (test_sensor_faults), 230 (test_file_trust) and 231-232
 // (tests/reliability/soak.py). DDS domain ids end at 232 (Fast DDS refuses higher ones: the
 // port formula overflows), so there is no room above 232.
