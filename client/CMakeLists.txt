@@ -10,6 +10,8 @@ target_include_directories(gaitcast_client PUBLIC
 # compares with their publish_mono_ns.
 target_include_directories(gaitcast_client PRIVATE ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(gaitcast_client PRIVATE gaitcast_dds)
+# client.hpp is C++17 (nested namespaces): a consumer's C++ gets it too (clang 14 defaults to C++14).
+target_compile_features(gaitcast_client PUBLIC cxx_std_17)
 target_compile_definitions(gaitcast_client PRIVATE GAITCAST_CLIENT_BUILD)
 # Only the API is exported: the static DDS layer and the generated types stay inside, so they
 # cannot clash with a consumer's own Fast DDS types.

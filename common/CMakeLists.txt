@@ -35,6 +35,8 @@ add_library(gaitcast_core STATIC
 target_include_directories(gaitcast_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gaitcast>)
 set_target_properties(gaitcast_core PROPERTIES EXPORT_NAME core)
+# Its headers use C++17 (std::optional, string_view): consumers get it too (clang 14 defaults to C++14).
+target_compile_features(gaitcast_core PUBLIC cxx_std_17)
 target_link_libraries(gaitcast_core PUBLIC Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 set_target_properties(gaitcast_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -33,8 +33,11 @@ grep -q "ExecStart=$prefix/bin/gaitcast-estimator" "$prefix/lib/systemd/system/g
 echo "installed in $(ms) ms"
 
 link_san="$san"
-# clang links UBSan's C++ runtime (which the library needs) into C links only when told.
-if [ -n "$san" ] && "$cc" --version 2>/dev/null | grep -q clang; then link_san="$san -fsanitize-link-c++-runtime"; fi
+# clang links UBSan's C++ runtime (which the library needs) into C links only when told, and
+# that runtime needs libstdc++.
+if [ -n "$san" ] && "$cc" --version 2>/dev/null | grep -q clang; then
+  link_san="$san -fsanitize-link-c++-runtime -lstdc++"
+fi
 cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_C_COMPILER_LAUNCHER="$launcher" -DCMAKE_CXX_COMPILER_LAUNCHER="$launcher" \
