@@ -23,8 +23,10 @@
 ///  - horizon_async completions on the client's request thread, one at a time, in the order
 ///    the requests were made, each exactly once (also on timeout and when the Client is
 ///    destroyed: status kTimedOut / kClosed).
-/// A callback may call any member except set a new on_events callback or destroy the Client.
-/// The destructor waits for a running callback to return.
+/// A callback may call any member, except on_events from an events callback (it waits for that
+/// very callback) and the destructor from either. The destructor waits for a running callback
+/// and for the reply (or the timeout) of an async request already being waited on; requests
+/// still queued behind it complete with kClosed.
 ///
 /// DDS: the participant uses the project's loopback-only QoS unless `profile` names a profile
 /// of the XML profiles file (docs/deployment.md); the events and state readers are
