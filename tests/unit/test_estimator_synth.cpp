@@ -30,6 +30,14 @@ std::shared_ptr<const GaitModel> synthetic_model(int modes) {
   return std::make_shared<const GaitModel>(train_model(data, tc));
 }
 
+/// A synthetic subject's walk: subject id and seed, duration (s), walk seed.
+SynthTrial walk_of(const std::string& id, std::uint64_t subject_seed, double duration_s, std::uint64_t seed) {
+  SynthConfig c;
+  c.duration_s = duration_s;
+  c.seed = seed;
+  return synthesize_walk(random_subject(id, subject_seed), c);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -82,10 +90,7 @@ Result run_walk(const std::shared_ptr<const GaitModel>& model, const SynthTrial&
 
 TEST(EstimatorSynthetic, TracksPhaseSpeedAndEvents) {
   auto model = synthetic_model(10);
-  SynthConfig c;
-  c.duration_s = 40;
-  c.seed = 777;
-  const SynthTrial st = synthesize_walk(random_subject("test", 11), c);
+  const SynthTrial st = walk_of("test", 11, 40, 777);
   const Result r = run_walk(model, st, EstimatorConfig{});
   ASSERT_GT(r.first_lock_s, 0);
   EXPECT_LT(r.first_lock_s, st.truth.stride_time_s(0)) << "locks on within the first stride";
@@ -123,10 +128,7 @@ double median_variance_scale(const std::shared_ptr<const GaitModel>& model, cons
 /// model's sigma^2 widen every prediction by about c (never below 1).
 TEST(EstimatorSynthetic, VarianceScaleFollowsTheSubjectsNoiseLevel) {
   auto model = synthetic_model(4);
-  SynthConfig c;
-  c.duration_s = 30;
-  c.seed = 778;
-  const SynthTrial st = synthesize_walk(random_subject("noisy", 12), c);
+  const SynthTrial st = walk_of("noisy", 12, 30, 778);
   const double clean = median_variance_scale(model, st, 0.0);
   const double noisy = median_variance_scale(model, st, 2.0 * std::sqrt(model->sigma2()));
   std::printf("variance_scale median: clean %.2f, noisy %.2f\n", clean, noisy);
@@ -143,10 +145,7 @@ TEST(EstimatorSynthetic, VarianceScaleFollowsTheSubjectsNoiseLevel) {
 /// fit instead of reporting a locked, conforming estimate.
 TEST(EstimatorSynthetic, WalkingFasterThanVMaxPinsVAtTheBoundAndIsFlagged) {
   auto model = synthetic_model(4);
-  SynthConfig c;
-  c.duration_s = 20;
-  c.seed = 779;
-  const SynthTrial st = synthesize_walk(random_subject("fast", 13), c);
+  const SynthTrial st = walk_of("fast", 13, 20, 779);
   EstimatorConfig cfg;
   cfg.v_max = 0.8 / st.truth.stride_time_s(0);  // 20 % below the subject's stride frequency
   const Kinematics kin = compute_kinematics(st.trial);
