@@ -203,6 +203,7 @@ set(demo_secure_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${d
                     GAITCAST_DEMO_DATA=synthetic GAITCAST_DEMO_SECONDS=10 GAITCAST_DEMO_DOMAIN=178
                     GAITCAST_DEMO_CALIBRATION_FOLDS=0
                     GAITCAST_DEMO_PROFILE=secure GAITCAST_DEMO_PKI=${deploy_out}/test-pki ${deploy_env})
-add_test(NAME deploy_demo_secure COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
-set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED test_pki
+# Retried once only when the bridge matched no reader (Fast DDS 2.9.1, docs/deployment.md §5).
+add_test(NAME deploy_demo_secure COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/demo_secure_test.sh ${CMAKE_SOURCE_DIR}/deploy/demo)
+set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 150 FIXTURES_REQUIRED test_pki
                      LABELS "deploy-security;dds;services" ENVIRONMENT "${demo_secure_env}")
