@@ -10,7 +10,8 @@ a networked profile is removed). While it runs, samples the RSS of each service 
 unless
   - every service is still running and exits 0 on SIGTERM,
   - no step was missed: every JointState got its state, and at most --late-budget of them
-    (default none) later than one period after it; a host stall (the machine not running a
+    (default none) later than one period after it or shed by the estimator (G31: counted in its
+    status' `dropped`; a never-estimated step it did not count fails always); a host stall (the machine not running a
     SCHED_FIFO 99 probe thread pinned to a CPU: hypervisor or kernel, nothing a process can
     prevent) that accounts for a delay or for skipped samples excuses them, and is reported,
   - no sample was lost on the reliable topics (gait_state and gait_events seq numbers, and no
@@ -188,11 +189,17 @@ def main():
     missed = r["never_unexplained"] + r["late_unexplained"]
     steps = max(1, r["states_received"] - r["bridged_states"])
     late_allowed = int(args.late_budget * steps)
-    if r["never_unexplained"]:
-        failures.append(f"{r['never_unexplained']} steps never estimated without a host stall")
-    if r["late_unexplained"] > late_allowed:
-        failures.append(f"{r['late_unexplained']} steps later than one period without a host stall "
-                        f"(budget {late_allowed} = {args.late_budget:g} of {steps})")
+    # A step never estimated is either lost (a failure, always) or shed by the estimator: with a
+    # newer sample of the subject queued while others wait, the older one is counted in
+    # `dropped` and skipped (docs/method.md G31), already a period late; shed steps share the
+    # late budget.
+    shed_counted = r["status"].get("estimator/main", {}).get("dropped", 0)
+    if r["never_unexplained"] > shed_counted:
+        failures.append(f"{r['never_unexplained']} steps never estimated without a host stall, "
+                        f"only {shed_counted} counted as shed by the estimator")
+    if missed > late_allowed:
+        failures.append(f"{r['late_unexplained']} steps later than one period and {r['never_unexplained']} shed "
+                        f"without a host stall (budget {late_allowed} = {args.late_budget:g} of {steps})")
     if r["stall_probe_realtime_threads"] < r["stall_probe_cpus"] and (r["late_steps"] or r["never_estimated"]):
         failures.append("the host stall probe did not get SCHED_FIFO on every CPU (not root?): late states "
                         "cannot be told from service stalls")
