@@ -1,0 +1,29 @@
+#include "dashboard/dashboard_config.hpp"
+
+#include <fstream>
+
+namespace gaitcast::dashboard {
+
+void add_keys(svc::ConfigSchema& s, DashboardConfig& c) {
+  s.add_string("dashboard.model", &c.model, svc::StringRule{},
+               "Gait model file, the services' own: predicted angles are computed from each GaitState; required");
+  s.add_string("dashboard.bind", &c.bind, svc::StringRule{}, "HTTP address to listen on (loopback unless set)");
+  s.add_int("dashboard.port", &c.port, 0, 65535, "port", "HTTP port; 0 = any free port (logged)");
+  s.add_string("dashboard.token", &c.token, svc::StringRule{},
+               "Access token; when set every request needs ?token=T or 'Authorization: Bearer T' (else 401)");
+  s.add_string("dashboard.chartjs", &c.chartjs, svc::StringRule{}, "Chart.js file served to the page (Debian libjs-chart.js)");
+  s.add_double("dashboard.update_hz", &c.update_hz, 10.0, 60.0, "Hz", "Server-sent event rate of /events");
+  s.add_double("dashboard.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s",
+               "Forget a subject after this long without any sample");
+  s.add_int("dashboard.max_subjects", &c.max_subjects, 1, 1024, "subjects", "Subjects shown at once (more are counted, not shown)");
+}
+
+void validate(const DashboardConfig& c) {
+  if (c.model.empty()) throw svc::ConfigError("config key 'dashboard.model' is required (the services' model file)");
+  if (!std::ifstream(c.chartjs)) {
+    throw svc::ConfigError("config key 'dashboard.chartjs' = \"" + c.chartjs +
+                           "\" cannot be read (apt install libjs-chart.js)");
+  }
+}
+
+}  // namespace gaitcast::dashboard

@@ -1,0 +1,28 @@
+#pragma once
+/// @file dashboard_config.hpp
+/// @brief Settings of gaitcast-dashboard (keys dashboard.*; the common dds.*/log.* keys too).
+
+#include <string>
+
+#include "common/config_schema.hpp"
+#include "common/service_config.hpp"
+
+namespace gaitcast::dashboard {
+
+struct DashboardConfig {
+  svc::CommonConfig common;
+  std::string model;                 ///< the services' gait model: predictions are computed here
+  std::string bind = "127.0.0.1";    ///< HTTP address; loopback unless configured
+  int port = 8090;                   ///< 0: any free port (logged)
+  std::string token;                 ///< "" = no token; else required as ?token= or Bearer
+  std::string chartjs = "/usr/share/javascript/chart.js/chart.min.js";  ///< Debian's libjs-chart.js
+  double update_hz = 15.0;           ///< server-sent event rate
+  double subject_timeout_s = 10.0;   ///< forget a subject after this long without any sample
+  int max_subjects = 64;
+};
+
+void add_keys(svc::ConfigSchema& s, DashboardConfig& c);
+/// Throws ConfigError naming the key.
+void validate(const DashboardConfig& c);
+
+}  // namespace gaitcast::dashboard

@@ -1,0 +1,299 @@
+#include "dashboard/dashboard_store.hpp"
+
+#include <cmath>
+
+#include "common/conversions.hpp"
+#include "gait/gait_types.hpp"
+
+namespace gaitcast::dashboard {
+
+namespace {
+using nlohmann::json;
+constexpr std::int64_t kKeepAnglesNs = 1'500'000'000;  // measured angles kept per subject
+constexpr std::int64_t kAngleStepNs = 20'000'000;      // measured angles sent at 50 Hz at most
+constexpr std::size_t kKeepSensed = 8;
+constexpr double kPlotSpanS = 1.0;   // the panels show the last and the next second
+constexpr double kPlotStepS = 0.05;  // predicted points every 50 ms
+constexpr double kRadToDeg = 57.29577951308232;
+const char* const kEventNames[] = {"IC", "FF", "HO", "TO"};
+
+double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+const char* mode_name(msg::EstimatorMode m) {
+  switch (m) {
+    case msg::ESTIMATOR_WAITING_FOR_DATA: return "waiting_for_data";
+    case msg::ESTIMATOR_INITIALIZING: return "initializing";
+    case msg::ESTIMATOR_NOT_WALKING: return "not_walking";
+    case msg::ESTIMATOR_TRACKING: return "tracking";
+  }
+  return "unknown";
+}
+
+const char* health_name(msg::HealthState h) {
+  switch (h) {
+    case msg::HEALTH_STARTING: return "starting";
+    case msg::HEALTH_OK: return "ok";
+    case msg::HEALTH_DEGRADED: return "degraded";
+    case msg::HEALTH_FAILED: return "failed";
+    case msg::HEALTH_STOPPING: return "stopping";
+  }
+  return "unknown";
+}
+}  // namespace
+
+DashboardStore::DashboardStore(svc::LoadedModel model, const PredictorConfig& predictor, StoreLimits limits)
+    : model_(std::move(model)), predictor_(*model_.model, predictor), limits_(limits) {}
+
+DashboardStore::Slot* DashboardStore::slot(const std::string& id, std::int64_t now_ns) {
+  auto it = subjects_.find(id);
+  if (it == subjects_.end()) {
+    if (subjects_.size() >= limits_.max_subjects) {
+      ++rejected_subjects_;
+      return nullptr;
+    }
+    it = subjects_.emplace(id, Slot{}).first;
+  }
+  it->second.last_receipt_ns = now_ns;
+  return &it->second;
+}
+
+void DashboardStore::add(msg::GaitState&& s, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Slot* sl = slot(s.subject_id().to_string(), now_ns);
+  if (sl == nullptr) return;
+  if (sl->state) {
+    *sl->state = std::move(s);
+  } else {
+    sl->state = std::make_unique<msg::GaitState>(std::move(s));
+  }
+  sl->state_receipt_ns = now_ns;
+  ++sl->states;
+}
+
+void DashboardStore::add(msg::GaitEvents&& e, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Slot* sl = slot(e.subject_id().to_string(), now_ns);
+  if (sl == nullptr) return;
+  if (sl->events) {
+    *sl->events = std::move(e);
+  } else {
+    sl->events = std::make_unique<msg::GaitEvents>(std::move(e));
+  }
+  sl->events_receipt_ns = now_ns;
+  ++sl->event_samples;
+}
+
+void DashboardStore::add(const msg::JointState& j, std::int64_t now_ns) {
+  AngleSample a;
+  a.stamp_ns = j.stamp_ns();
+  for (int c = 0; c < 6; ++c) {
+    a.angle_rad[c] = j.angle_rad()[c];
+    if (j.angle_valid()[c] && std::isfinite(a.angle_rad[c])) a.valid |= static_cast<std::uint8_t>(1u << c);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  Slot* sl = slot(j.subject_id().to_string(), now_ns);
+  if (sl == nullptr) return;
+  // A source restarted (stamp went back): the old history belongs to another clock.
+  if (!sl->angles.empty() && a.stamp_ns <= sl->angles.back().stamp_ns) sl->angles.clear();
+  sl->angles.push_back(a);
+  while (sl->angles.front().stamp_ns < a.stamp_ns - kKeepAnglesNs) sl->angles.pop_front();
+  sl->joint_receipt_ns = now_ns;
+  ++sl->joints;
+}
+
+void DashboardStore::add(const msg::SensedGaitEvent& e, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Slot* sl = slot(e.subject_id().to_string(), now_ns);
+  if (sl == nullptr) return;
+  sl->sensed.push_back(Sensed{e.stamp_ns(), now_ns, static_cast<int>(e.leg()), static_cast<int>(e.event()),
+                              e.confidence(), e.source_id().to_string()});
+  while (sl->sensed.size() > kKeepSensed) sl->sensed.pop_front();
+  ++sl->sensed_total;
+}
+
+void DashboardStore::add(msg::ServiceStatus&& s, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = s.service().to_string() + "/" + s.instance().to_string();
+  Service& sv = services_[key];
+  sv.status = std::make_unique<msg::ServiceStatus>(std::move(s));
+  sv.receipt_ns = now_ns;
+}
+
+void DashboardStore::expire(std::int64_t now_ns) {
+  for (auto it = subjects_.begin(); it != subjects_.end();) {
+    it = now_ns - it->second.last_receipt_ns > limits_.subject_timeout_ns ? subjects_.erase(it) : std::next(it);
+  }
+}
+
+DashboardStore::Slot DashboardStore::copy_of(const Slot& s) {
+  Slot c;
+  if (s.state) c.state = std::make_unique<msg::GaitState>(*s.state);
+  if (s.events) c.events = std::make_unique<msg::GaitEvents>(*s.events);
+  c.state_receipt_ns = s.state_receipt_ns;
+  c.events_receipt_ns = s.events_receipt_ns;
+  c.angles = s.angles;
+  c.joint_receipt_ns = s.joint_receipt_ns;
+  c.sensed = s.sensed;
+  c.last_receipt_ns = s.last_receipt_ns;
+  c.states = s.states;
+  c.event_samples = s.event_samples;
+  c.joints = s.joints;
+  c.sensed_total = s.sensed_total;
+  return c;
+}
+
+std::uint64_t DashboardStore::rejected_subjects() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rejected_subjects_;
+}
+
+json DashboardStore::subjects(std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  expire(now_ns);
+  json ids = json::array();
+  for (const auto& [id, s] : subjects_) ids.push_back(id);
+  return {{"subjects", ids}, {"count", subjects_.size()}, {"rejected_subjects", rejected_subjects_}};
+}
+
+json DashboardStore::subject(const std::string& id, std::int64_t now_ns) {
+  Slot copy;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    expire(now_ns);
+    auto it = subjects_.find(id);
+    if (it == subjects_.end()) return nullptr;
+    copy = copy_of(it->second);
+  }
+  return panel(id, copy, now_ns);
+}
+
+json DashboardStore::services(std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json out = json::array();
+  for (const auto& [key, sv] : services_) {
+    const msg::ServiceStatus& s = *sv.status;
+    out.push_back({{"service", s.service().to_string()},
+                   {"instance", s.instance().to_string()},
+                   {"health", health_name(s.health())},
+                   {"detail", s.detail().to_string()},
+                   {"subjects", s.subjects()},
+                   {"received", s.received()},
+                   {"rejected", s.rejected()},
+                   {"dropped", s.dropped()},
+                   {"latency_p50_ms", static_cast<double>(s.latency_p50_ns()) * 1e-6},
+                   {"latency_p99_ms", static_cast<double>(s.latency_p99_ns()) * 1e-6},
+                   {"age_s", seconds(now_ns - sv.receipt_ns)}});
+  }
+  return out;
+}
+
+json DashboardStore::everything(std::int64_t now_ns) {
+  std::map<std::string, Slot> copies;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    expire(now_ns);
+    for (const auto& [id, s] : subjects_) copies.emplace(id, copy_of(s));
+  }
+  json panels = json::array();
+  for (const auto& [id, s] : copies) panels.push_back(panel(id, s, now_ns));
+  return {{"now_s", seconds(now_ns)}, {"subjects", panels}, {"services", services(now_ns)}};
+}
+
+json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t now_ns) const {
+  json p = {{"id", id},
+            {"counts", {{"gait_state", s.states}, {"gait_events", s.event_samples}, {"joint_state", s.joints},
+                        {"sensed_events", s.sensed_total}}},
+            {"age_s", {{"gait_state", s.state ? seconds(now_ns - s.state_receipt_ns) : -1.0},
+                       {"gait_events", s.events ? seconds(now_ns - s.events_receipt_ns) : -1.0},
+                       {"joint_state", s.joints ? seconds(now_ns - s.joint_receipt_ns) : -1.0}}}};
+  json names = json::array();
+  for (int c = 0; c < kChannels; ++c) names.push_back(channel_name(c));
+  p["channels"] = names;
+
+  std::int64_t ref_ns = s.angles.empty() ? 0 : s.angles.back().stamp_ns;  // plot time 0
+  json predicted = nullptr;
+  if (s.state) {
+    const msg::GaitState& g = *s.state;
+    ref_ns = g.stamp_ns();
+    p["state"] = {{"seq", g.seq()}, {"mode", mode_name(g.mode())}, {"locked", g.locked()},
+                  {"bridging_gap", g.bridging_gap()}, {"conforming", g.conforming()},
+                  {"nis_window_per_dof", finite_or_zero(g.nis_window_per_dof())},
+                  {"variance_scale", finite_or_zero(g.variance_scale())}, {"diverged", g.diverged()},
+                  {"v_hz", finite_or_zero(g.v_hz())}, {"sensed_events_used", g.sensed_events_used()},
+                  {"phase_std", {finite_or_zero(g.s_l_std()), finite_or_zero(g.s_r_std())}},
+                  {"model_match", g.model_id().to_string() == model_.id}};
+    GaitEstimate est;
+    Vector6 angle_rad;
+    std::uint8_t angle_valid = 0;
+    if (g.model_id().to_string() == model_.id && svc::usable(g) &&
+        !svc::from_msg(g, model_.model->modes(), est, angle_rad, angle_valid)) {
+      // The current estimate's trajectory (eq. 32-34) back over the last second, where it can be
+      // held against the measured angles, and forward over the next: G46.
+      json t = json::array(), mean = json::array(), sd = json::array();
+      for (int c = 0; c < kChannels; ++c) {
+        mean.push_back(json::array());
+        sd.push_back(json::array());
+      }
+      HorizonPrediction hp;
+      const int steps = static_cast<int>(std::lround(kPlotSpanS / kPlotStepS));
+      for (int k = -steps; k <= steps; ++k) {
+        const double h = k * kPlotStepS;
+        predictor_.predict(est, angle_rad, h, hp);
+        t.push_back(h);
+        for (int c = 0; c < kChannels; ++c) {
+          const bool ok = (angle_valid >> c) & 1u;
+          mean[c].push_back(ok ? finite_or_zero(hp.channel[c].angle.value * kRadToDeg) : 0.0);
+          sd[c].push_back(ok ? finite_or_zero(hp.channel[c].angle.std * kRadToDeg) : 0.0);
+        }
+      }
+      predicted = {{"t_s", t}, {"deg", mean}, {"std_deg", sd}};
+    }
+  }
+  p["predicted"] = predicted;
+
+  json mt = json::array(), md = json::array();
+  for (int c = 0; c < kChannels; ++c) md.push_back(json::array());
+  std::int64_t last_ns = INT64_MIN;
+  for (const AngleSample& a : s.angles) {
+    if (a.stamp_ns < ref_ns - 1'000'000'000 || a.stamp_ns - last_ns < kAngleStepNs) continue;
+    last_ns = a.stamp_ns;
+    mt.push_back(seconds(a.stamp_ns - ref_ns));
+    for (int c = 0; c < kChannels; ++c) {
+      md[c].push_back(((a.valid >> c) & 1u) ? json(a.angle_rad[c] * kRadToDeg) : json(nullptr));
+    }
+  }
+  p["measured"] = {{"t_s", mt}, {"deg", md}};
+
+  json legs = json::array();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    json l = {{"name", leg == 0 ? "left" : "right"}};
+    if (s.events) {
+      const msg::LegEvents& le = s.events->legs()[leg];
+      l["phase"] = finite_or_zero(le.phase());
+      json ev = json::object();
+      for (int e = 0; e < kEvents; ++e) {
+        const msg::EventPrediction& ep = le.events()[e];
+        ev[kEventNames[e]] = {{"available", ep.available()},
+                              {"time_to_next_s", finite_or_zero(ep.time_to_next_s())},
+                              {"std_s", finite_or_zero(ep.time_to_next_std_s())}};
+      }
+      l["events"] = ev;
+    }
+    legs.push_back(l);
+  }
+  p["legs"] = legs;
+  p["events_locked"] = s.events ? s.events->locked() : false;
+
+  json sensed = json::array();
+  for (const Sensed& e : s.sensed) {
+    sensed.push_back({{"leg", e.leg == 0 ? "left" : "right"},
+                      {"event", e.event >= 0 && e.event < 4 ? kEventNames[e.event] : "?"},
+                      {"t_s", seconds(e.stamp_ns - ref_ns)}, {"age_s", seconds(now_ns - e.receipt_ns)},
+                      {"confidence", finite_or_zero(e.confidence)}, {"source", e.source}});
+  }
+  p["sensed"] = sensed;
+  return p;
+}
+
+}  // namespace gaitcast::dashboard
