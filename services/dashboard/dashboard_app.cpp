@@ -112,7 +112,8 @@ void DashboardApp::setup_http() {
       send_json(res, {{"error", "read-only: only GET"}}, 405);
       return httplib::Server::HandlerResponse::Handled;
     }
-    if (!authorized(req.get_param_value("token"), req.get_header_value("Authorization"))) {
+    // chart.js is Debian's public library, no data: the page's <script> tag loads it without the token.
+    if (req.path != "/chart.js" && !authorized(req.get_param_value("token"), req.get_header_value("Authorization"))) {
       ++refused_;
       send_json(res, {{"error", "access token required (?token=... or Authorization: Bearer ...)"}}, 401);
       return httplib::Server::HandlerResponse::Handled;

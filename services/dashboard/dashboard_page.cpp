@@ -105,10 +105,13 @@ function updateCharts(P, p) {
     ch.update('none');
   });
 }
-let frames = 0;
+let frames = 0, firstMs = 0;
 function render(d) {
-  frames++;
-  document.getElementById('status').textContent = 'live: ' + d.subjects.length + ' subject(s), frame ' + frames;
+  const nowMs = performance.now();
+  if (frames++ === 0) firstMs = nowMs;
+  const hz = frames > 1 ? (frames - 1) * 1000 / (nowMs - firstMs) : 0;
+  document.getElementById('status').textContent = 'live: ' + d.subjects.length + ' subject(s), frame ' + frames +
+    ', ' + hz.toFixed(1) + ' Hz';
   document.getElementById('services').innerHTML = d.services.map(s => '<span class="' +
     (s.age_s > 3 ? 'stale' : s.health) + '">' + s.service + '/' + s.instance + ': ' + s.health +
     (s.age_s > 3 ? ' (silent ' + fmt(s.age_s, 0) + ' s)' : '') + ', ' + s.subjects + ' subj, p99 ' +

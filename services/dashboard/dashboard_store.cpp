@@ -94,12 +94,16 @@ void DashboardStore::add(const msg::JointState& j, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   Slot* sl = slot(j.subject_id().to_string(), now_ns);
   if (sl == nullptr) return;
-  // A source restarted (stamp went back): the old history belongs to another clock.
-  if (!sl->angles.empty() && a.stamp_ns <= sl->angles.back().stamp_ns) sl->angles.clear();
-  sl->angles.push_back(a);
-  while (sl->angles.front().stamp_ns < a.stamp_ns - kKeepAnglesNs) sl->angles.pop_front();
   sl->joint_receipt_ns = now_ns;
   ++sl->joints;
+  if (!sl->angles.empty() && a.stamp_ns <= sl->angles.back().stamp_ns) {
+    // Far back: a restarted source (another clock), its old history is dropped. Slightly
+    // back: a late or duplicate sample (best effort), not plotted.
+    if (a.stamp_ns > sl->angles.back().stamp_ns - kKeepAnglesNs) return;
+    sl->angles.clear();
+  }
+  sl->angles.push_back(a);
+  while (sl->angles.front().stamp_ns < a.stamp_ns - kKeepAnglesNs) sl->angles.pop_front();
 }
 
 void DashboardStore::add(const msg::SensedGaitEvent& e, std::int64_t now_ns) {
@@ -254,9 +258,11 @@ json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t no
 
   json mt = json::array(), md = json::array();
   for (int c = 0; c < kChannels; ++c) md.push_back(json::array());
-  std::int64_t last_ns = INT64_MIN;
+  bool first = true;
+  std::int64_t last_ns = 0;
   for (const AngleSample& a : s.angles) {
-    if (a.stamp_ns < ref_ns - 1'000'000'000 || a.stamp_ns - last_ns < kAngleStepNs) continue;
+    if (a.stamp_ns < ref_ns - 1'000'000'000 || (!first && a.stamp_ns - last_ns < kAngleStepNs)) continue;
+    first = false;
     last_ns = a.stamp_ns;
     mt.push_back(seconds(a.stamp_ns - ref_ns));
     for (int c = 0; c < kChannels; ++c) {

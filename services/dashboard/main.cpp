@@ -4,19 +4,20 @@
 
 int main(int argc, char** argv) {
   gaitcast::dashboard::DashboardConfig config;
+  config.token = gaitcast::dashboard::take_token(argc, argv);  // before anything logs argv
   gaitcast::svc::ServiceDefinition def;
   def.name = "gaitcast-dashboard";
   def.description =
       "Serves a read-only live view of every subject over HTTP: a page (Chart.js from Debian's libjs-chart.js), "
       "/api/subjects, /api/subject/<id>, /api/services (JSON) and /events (server-sent events). Reads "
       "gaitcast/gait_state, gait_events, joint_state, sensed_events and service_status; predicted angles come "
-      "from each GaitState and the model file (--model), as the prediction service computes them.";
+      "from each GaitState and the model file (--model), as the prediction service computes them. "
+      "--token T (or $GAITCAST_DASHBOARD_TOKEN, or dashboard.token_file): requests without it get 401.";
   def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::dashboard::add_keys(s, config); };
   def.shortcuts = {
       {"--model", "dashboard.model", "Gait model file (the services')"},
       {"--bind", "dashboard.bind", "HTTP address (default 127.0.0.1)"},
       {"--port", "dashboard.port", "HTTP port (0 = any free port)"},
-      {"--token", "dashboard.token", "Access token (refused requests get 401)"},
       {"--domain", "dds.domain_id", "DDS domain id"},
       {"--log-level", "log.level", "Log level"},
   };

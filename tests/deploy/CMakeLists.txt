@@ -206,3 +206,21 @@ set(demo_secure_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${d
 add_test(NAME deploy_demo_secure COMMAND ${CMAKE_SOURCE_DIR}/deploy/demo)
 set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED test_pki
                      LABELS "deploy-security;dds;services" ENVIRONMENT "${demo_secure_env}")
+
+# gaitcast-dashboard <- the real services, two synthetic subjects (domains 134 and 135):
+# the HTTP checks (401, JSON, /events rate), and the page in headless Chromium (label browser;
+# Chromium is not instrumented, so the ASan stage runs it too). Screenshot for the docs:
+# tests/deploy/dashboard_test.sh browser build/bin MODEL OUT 135 docs/figures/dashboard.png
+if(TARGET gaitcast-dashboard)
+  add_test(NAME deploy_dashboard_api
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.sh api ${services_bin}
+                   ${services_fixture}/model.json ${deploy_out} 134)
+  add_test(NAME deploy_dashboard_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.sh browser ${services_bin}
+                   ${services_fixture}/model.json ${deploy_out} 135)
+  set_tests_properties(deploy_dashboard_api PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED services_model
+                       LABELS "deploy;dds;services;dashboard" ENVIRONMENT "${deploy_env}")
+  set_tests_properties(deploy_dashboard_browser PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED services_model LABELS "deploy;dds;services;dashboard;browser"
+                       ENVIRONMENT "${deploy_env}")
+endif()
