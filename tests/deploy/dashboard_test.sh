@@ -24,7 +24,8 @@ rm -rf "$out"; mkdir -p "$out"
 unset GAITCAST_DDS_PROFILE FASTRTPS_DEFAULT_PROFILES_FILE ROS_DISCOVERY_SERVER
 unset GAITCAST_PROFILE_PREDICTION GAITCAST_PROFILE_ESTIMATOR GAITCAST_PROFILE_ENCODER_BRIDGE
 export GAITCAST_DDS_TRANSPORTS=udp GAITCAST_DDS_DOMAIN="$domain"
-export GAITCAST_BUILD_DIR="$(cd "$bin/.." && pwd)"
+GAITCAST_BUILD_DIR="$(cd "$bin/.." && pwd)"
+export GAITCAST_BUILD_DIR
 launch=("$root/deploy/launch" --run-dir "$out/run" --domain "$domain")
 token="t0k-$RANDOM$RANDOM"
 dash_pid=""
@@ -89,8 +90,12 @@ else echo "FAIL ${frames:-0} frames rendered at ${hz:-0} Hz (want >= 10 frames, 
 countdowns="$(grep -o 'class="countdown">[0-9.-]* ±[0-9.]*' "$out/dom.html" | wc -l)"
 if [ "$countdowns" -eq 16 ]; then echo "ok   16 countdowns with sigma (2 subjects x 2 legs x 4 events)"
 else echo "FAIL $countdowns countdowns with sigma, expected 16"; fails=$((fails + 1)); fi
-grep -q '>tracking<' "$out/dom.html" && grep -q '>locked<' "$out/dom.html" || { echo "FAIL no lock state shown"; fails=$((fails + 1)); }
-grep -q 'prediction/main: [a-z]*, 2 subj' "$out/dom.html" && grep -q 'estimator/main: [a-z]*, 2 subj' "$out/dom.html" || { echo "FAIL service health not shown"; fails=$((fails + 1)); }
+if ! { grep -q '>tracking<' "$out/dom.html" && grep -q '>locked<' "$out/dom.html"; }; then
+  echo "FAIL no lock state shown"; fails=$((fails + 1))
+fi
+if ! { grep -q 'prediction/main: [a-z]*, 2 subj' "$out/dom.html" && grep -q 'estimator/main: [a-z]*, 2 subj' "$out/dom.html"; }; then
+  echo "FAIL service health not shown"; fails=$((fails + 1))
+fi
 size=$(stat -c %s "$out/dashboard.png" 2>/dev/null || echo 0)
 if [ "$size" -gt 20000 ]; then echo "ok   screenshot $out/dashboard.png ($size bytes)"
 else echo "FAIL screenshot missing or blank ($size bytes)"; fails=$((fails + 1)); fi
