@@ -8,6 +8,9 @@ set(gaitcast_programs gaitcast)
 if(GAITCAST_BUILD_DDS)
   list(APPEND gaitcast_programs gaitcast-encoder-bridge gaitcast-estimator gaitcast-prediction
        gaitcast-controller-example gaitcast-demo-logger gaitcast-controller-example-c)
+  if(TARGET gaitcast-dashboard)  # only when cpp-httplib was found (services/dashboard)
+    list(APPEND gaitcast_programs gaitcast-dashboard)
+  endif()
 endif()
 install(TARGETS ${gaitcast_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 

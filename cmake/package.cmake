@@ -26,8 +26,9 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
-# fastdds: the units' ExecStartPre `fastdds shm clean`; python3: the ctypes module.
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "fastdds-tools, python3")
+# fastdds: the units' ExecStartPre `fastdds shm clean`; python3: the ctypes module;
+# libjs-chart.js: the file gaitcast-dashboard serves to its page.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "fastdds-tools, python3, libjs-chart.js")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "systemd")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "gaitcast (= ${PROJECT_VERSION}), libeigen3-dev, libnlopt-cxx-dev, nlohmann-json3-dev")

@@ -233,7 +233,7 @@ json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t no
     if (g.model_id().to_string() == model_.id && svc::usable(g) &&
         !svc::from_msg(g, model_.model->modes(), est, angle_rad, angle_valid)) {
       // The current estimate's trajectory (eq. 32-34) back over the last second, where it can be
-      // held against the measured angles, and forward over the next: G46.
+      // held against the measured angles, and forward over the next: G52.
       json t = json::array(), mean = json::array(), sd = json::array();
       for (int c = 0; c < kChannels; ++c) {
         mean.push_back(json::array());
