@@ -155,7 +155,7 @@ void DashboardApp::setup_http() {
             // A frame newer than the last one sent, or stop; the timeout bounds a stalled producer.
             frame_cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_ || frame_seq_ != *seen; });
             if (stopping_) return false;
-            if (frame_seq_ == *seen) return true;
+            if (frame_seq_ == *seen || frame_.empty()) return true;
             *seen = frame_seq_;
             out = "data: " + frame_ + "\n\n";
           }
@@ -172,7 +172,8 @@ void DashboardApp::frame_loop() {
   const auto period_ns = static_cast<std::int64_t>(1e9 / config_.update_hz);
   std::int64_t next = svc::mono_ns();
   while (!stopping_) {
-    std::string frame = store_->everything(svc::mono_ns()).dump();
+    // No /events client: no frame (the JSON and predictions are most of the dashboard's CPU).
+    std::string frame = sse_clients_.load() > 0 ? store_->everything(svc::mono_ns()).dump() : std::string();
     {
       std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_ = std::move(frame);

@@ -44,7 +44,9 @@ check(status == 200 and b"Chart.js v" in body[:200], "/chart.js: Debian's Chart.
 
 def fresh(panel):
     st = panel.get("state") or {}
-    return (st.get("locked") and panel["age_s"]["gait_state"] < 0.5 and panel["age_s"]["joint_state"] < 0.5
+    ages = panel["age_s"]  # -1 = none received yet
+    return (st.get("locked") and all(0 <= ages[k] < 0.5 for k in ("gait_state", "gait_events", "joint_state"))
+            and panel.get("events_locked")
             and panel["predicted"] is not None and len(panel["measured"]["t_s"]) >= 40)
 
 
@@ -64,8 +66,8 @@ for s in subjects:
     p = json.loads(body)
     check(status == 200 and p["id"] == s, f"/api/subject/{s}: 200")
     legs = p["legs"]
-    check(len(legs) == 2 and all(0.0 <= l["phase"] < 1.0 for l in legs), f"{s}: both legs' phases in [0, 1)")
-    ev = [l["events"][e] for l in legs for e in ("IC", "FF", "HO", "TO")]
+    check(len(legs) == 2 and all(0.0 <= l.get("phase", -1) < 1.0 for l in legs), f"{s}: both legs' phases in [0, 1)")
+    ev = [l.get("events", {}).get(e, {"available": False}) for l in legs for e in ("IC", "FF", "HO", "TO")]
     check(all(e["available"] and -0.5 < e["time_to_next_s"] < 2.0 and e["std_s"] > 0 for e in ev),
           f"{s}: countdowns to IC/FF/HO/TO with sigma for both legs")
     pr = p["predicted"]
