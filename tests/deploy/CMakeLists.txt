@@ -212,6 +212,10 @@ set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED 
 # Chromium is not instrumented, so the ASan stage runs it too). Screenshot for the docs:
 # tests/deploy/dashboard_test.sh browser build/bin MODEL OUT 135 docs/figures/dashboard.png
 if(TARGET gaitcast-dashboard)
+  add_executable(test_dashboard_store test_dashboard_store.cpp)
+  target_link_libraries(test_dashboard_store PRIVATE gaitcast_dashboard GTest::gtest GTest::gtest_main)
+  target_include_directories(test_dashboard_store PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
+  gtest_discover_tests(test_dashboard_store DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30 LABELS dashboard)
   add_test(NAME deploy_dashboard_api
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_test.sh api ${services_bin}
                    ${services_fixture}/model.json ${deploy_out} 134)

@@ -1,0 +1,119 @@
+// DashboardStore without DDS: samples in, panel JSON out (services/dashboard, docs/method.md G52).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/conversions.hpp"
+#include "dashboard/dashboard_store.hpp"
+#include "model_fixture.hpp"
+
+namespace gaitcast::dashboard {
+namespace {
+
+constexpr std::int64_t kS = 1'000'000'000;
+
+svc::LoadedModel loaded() {
+  svc::LoadedModel m;
+  m.model = std::make_shared<GaitModel>(testing::make_random_model(3, 4, 7));
+  m.id = "sha256:test";
+  return m;
+}
+
+msg::GaitState state(const svc::LoadedModel& m, const std::string& id, std::int64_t stamp_ns, bool tracking = true) {
+  GaitEstimate est;
+  const int n = state_size(m.model->modes());
+  est.x = Eigen::VectorXd::Zero(n);
+  est.x(kIdxV) = 0.9;
+  est.x(kIdxSl) = 3.25;
+  est.x(kIdxDs) = 0.5;
+  est.P = Eigen::MatrixXd::Identity(n, n) * 1e-4;
+  est.mode = tracking ? EstimatorMode::Tracking : EstimatorMode::Initializing;
+  est.status = SolverStatus::Success;
+  Vector6 angle;
+  angle << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6;
+  svc::StateMeta meta;
+  meta.seq = 1;
+  meta.stamp_ns = stamp_ns;
+  msg::GaitState out;
+  svc::to_msg(est, angle, 0x3f, meta, out);
+  out.subject_id(id);
+  out.model_id(m.id);
+  return out;
+}
+
+msg::JointState joint(const std::string& id, std::int64_t stamp_ns, double angle_rad) {
+  msg::JointState j;
+  j.subject_id(id);
+  j.stamp_ns(stamp_ns);
+  for (int c = 0; c < 6; ++c) {
+    j.angle_rad()[c] = angle_rad;
+    j.angle_valid()[c] = true;
+    j.velocity_valid()[c] = true;
+  }
+  return j;
+}
+
+TEST(DashboardStore, UnknownSubjectIsNull) {
+  DashboardStore store(loaded(), {}, {});
+  EXPECT_TRUE(store.subject("nobody", kS).is_null());
+  EXPECT_EQ(store.subjects(kS)["count"], 0);
+}
+
+TEST(DashboardStore, PanelHasPredictionAndTheLastSecondOfMeasuredAngles) {
+  const svc::LoadedModel m = loaded();
+  DashboardStore store(m, {}, {});
+  const std::int64_t t0 = 100 * kS, now = 200 * kS;
+  for (int k = 0; k <= 150; ++k) {
+    store.add(joint("a", t0 + k * 10'000'000, 0.01 * k), now);
+    if (k == 120) store.add(joint("a", t0 + 119 * 10'000'000, 9.0), now);  // late duplicate: not drawn
+  }
+  const std::int64_t stamp = t0 + 150 * 10'000'000;
+  store.add(state(m, "a", stamp), now);
+  const nlohmann::json p = store.subject("a", now + kS / 10);
+  ASSERT_FALSE(p.is_null());
+  EXPECT_TRUE(p["state"]["locked"].get<bool>());
+  EXPECT_TRUE(p["state"]["model_match"].get<bool>());
+  const auto& mt = p["measured"]["t_s"];
+  ASSERT_EQ(mt.size(), 51u);  // 50 Hz over [-1, 0] s
+  EXPECT_NEAR(mt.front().get<double>(), -1.0, 1e-9);
+  EXPECT_NEAR(mt.back().get<double>(), 0.0, 1e-9);
+  for (std::size_t i = 1; i < mt.size(); ++i) EXPECT_GT(mt[i].get<double>(), mt[i - 1].get<double>());
+  for (const auto& v : p["measured"]["deg"][0]) EXPECT_LT(v.get<double>(), 100.0);  // not the 9 rad sample
+  const auto& pr = p["predicted"];
+  ASSERT_EQ(pr["t_s"].size(), 41u);
+  for (int c = 0; c < 6; ++c) {
+    // At h = 0 the trajectory passes through the state's angle (eq. 32-34's integration constant).
+    EXPECT_NEAR(pr["deg"][c][20].get<double>(), (0.1 * (c + 1)) * 57.29577951308232, 1e-6);
+    EXPECT_GT(pr["std_deg"][c][40].get<double>(), 0.0);
+    EXPECT_GT(pr["std_deg"][c][0].get<double>(), 0.0);
+  }
+}
+
+TEST(DashboardStore, NoPredictionFromAnotherModelOrAnUnusableState) {
+  const svc::LoadedModel m = loaded();
+  DashboardStore store(m, {}, {});
+  msg::GaitState other = state(m, "a", kS);
+  other.model_id("sha256:other");
+  store.add(std::move(other), kS);
+  store.add(state(m, "b", kS, false), kS);
+  EXPECT_TRUE(store.subject("a", kS)["predicted"].is_null());
+  EXPECT_FALSE(store.subject("a", kS)["state"]["model_match"].get<bool>());
+  EXPECT_TRUE(store.subject("b", kS)["predicted"].is_null());
+}
+
+TEST(DashboardStore, SubjectLimitAndTimeout) {
+  const svc::LoadedModel m = loaded();
+  StoreLimits limits;
+  limits.max_subjects = 1;
+  limits.subject_timeout_ns = 2 * kS;
+  DashboardStore store(m, {}, limits);
+  store.add(state(m, "a", kS), kS);
+  store.add(state(m, "b", kS), kS);
+  EXPECT_EQ(store.subjects(kS)["count"], 1);
+  EXPECT_EQ(store.rejected_subjects(), 1u);
+  EXPECT_EQ(store.subjects(2 * kS)["count"], 1);
+  EXPECT_EQ(store.subjects(4 * kS)["count"], 0);  // silent for more than 2 s: forgotten
+}
+
+}  // namespace
+}  // namespace gaitcast::dashboard
