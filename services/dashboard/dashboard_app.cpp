@@ -75,6 +75,11 @@ DashboardApp::DashboardApp(const DashboardConfig& config, svc::ServiceContext& c
     throw svc::ConfigError("dashboard.bind/dashboard.port: cannot listen on " + config.bind + ":" +
                            std::to_string(config.port) + " (address in use or not local)");
   }
+  const bool loopback = config.bind.rfind("127.", 0) == 0 || config.bind == "::1" || config.bind == "localhost";
+  if (!loopback && config.token.empty()) {
+    ctx_.log->warn("listening on {} without an access token: anyone who can reach this host sees every subject "
+                   "(set --token or dashboard.token_file)", config.bind);
+  }
   frame_thread_ = std::thread([this] { frame_loop(); });
   http_thread_ = std::thread([this] { http_->listen_after_bind(); });
   ctx_.log->info("serving http://{}:{}/ ({} Hz events, token {}); domain {}", config.bind, port_, config.update_hz,

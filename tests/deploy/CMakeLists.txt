@@ -209,7 +209,8 @@ set_tests_properties(deploy_demo_secure PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED 
 
 # gaitcast-dashboard <- the real services, two synthetic subjects (domains 134 and 135):
 # the HTTP checks (401, JSON, /events rate), and the page in headless Chromium (label browser;
-# Chromium is not instrumented, so the ASan stage runs it too). Screenshot for the docs:
+# Chromium is not instrumented, so it is left in the ASan stage; `-LE browser` would drop it).
+# Screenshot for the docs:
 # tests/deploy/dashboard_test.sh browser build/bin MODEL OUT 135 docs/figures/dashboard.png
 if(TARGET gaitcast-dashboard)
   add_executable(test_dashboard_store test_dashboard_store.cpp)
