@@ -62,11 +62,7 @@ void DashboardStore::add(msg::GaitState&& s, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   Slot* sl = slot(s.subject_id().to_string(), now_ns);
   if (sl == nullptr) return;
-  if (sl->state) {
-    *sl->state = std::move(s);
-  } else {
-    sl->state = std::make_unique<msg::GaitState>(std::move(s));
-  }
+  sl->state = std::move(s);  // assigns into the held one after the first
   sl->state_receipt_ns = now_ns;
   ++sl->states;
 }
@@ -75,11 +71,7 @@ void DashboardStore::add(msg::GaitEvents&& e, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   Slot* sl = slot(e.subject_id().to_string(), now_ns);
   if (sl == nullptr) return;
-  if (sl->events) {
-    *sl->events = std::move(e);
-  } else {
-    sl->events = std::make_unique<msg::GaitEvents>(std::move(e));
-  }
+  sl->events = std::move(e);
   sl->events_receipt_ns = now_ns;
   ++sl->event_samples;
 }
@@ -130,23 +122,6 @@ void DashboardStore::expire(std::int64_t now_ns) {
   }
 }
 
-DashboardStore::Slot DashboardStore::copy_of(const Slot& s) {
-  Slot c;
-  if (s.state) c.state = std::make_unique<msg::GaitState>(*s.state);
-  if (s.events) c.events = std::make_unique<msg::GaitEvents>(*s.events);
-  c.state_receipt_ns = s.state_receipt_ns;
-  c.events_receipt_ns = s.events_receipt_ns;
-  c.angles = s.angles;
-  c.joint_receipt_ns = s.joint_receipt_ns;
-  c.sensed = s.sensed;
-  c.last_receipt_ns = s.last_receipt_ns;
-  c.states = s.states;
-  c.event_samples = s.event_samples;
-  c.joints = s.joints;
-  c.sensed_total = s.sensed_total;
-  return c;
-}
-
 std::uint64_t DashboardStore::rejected_subjects() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return rejected_subjects_;
@@ -167,7 +142,7 @@ json DashboardStore::subject(const std::string& id, std::int64_t now_ns) {
     expire(now_ns);
     auto it = subjects_.find(id);
     if (it == subjects_.end()) return nullptr;
-    copy = copy_of(it->second);
+    copy = it->second;
   }
   return panel(id, copy, now_ns);
 }
@@ -197,7 +172,7 @@ json DashboardStore::everything(std::int64_t now_ns) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     expire(now_ns);
-    for (const auto& [id, s] : subjects_) copies.emplace(id, copy_of(s));
+    for (const auto& [id, s] : subjects_) copies.emplace(id, s);
   }
   json panels = json::array();
   for (const auto& [id, s] : copies) panels.push_back(panel(id, s, now_ns));

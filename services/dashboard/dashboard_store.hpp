@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <gaitcast.h>
@@ -61,9 +62,9 @@ class DashboardStore {
     std::string source;
   };
   struct Slot {
-    std::unique_ptr<msg::GaitState> state;  // behind pointers: fastddsgen default constructors are slow
+    std::optional<msg::GaitState> state;  // optional: fastddsgen default constructors are slow
     std::int64_t state_receipt_ns = 0;
-    std::unique_ptr<msg::GaitEvents> events;
+    std::optional<msg::GaitEvents> events;
     std::int64_t events_receipt_ns = 0;
     std::deque<AngleSample> angles;  // the last ~1.5 s of measured angles
     std::int64_t joint_receipt_ns = 0;
@@ -79,7 +80,6 @@ class DashboardStore {
   Slot* slot(const std::string& id, std::int64_t now_ns);  // caller holds mutex_
   void expire(std::int64_t now_ns);                       // caller holds mutex_
   nlohmann::json panel(const std::string& id, const Slot& copy, std::int64_t now_ns) const;
-  static Slot copy_of(const Slot& s);
 
   svc::LoadedModel model_;
   Predictor predictor_;
