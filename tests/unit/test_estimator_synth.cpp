@@ -38,6 +38,13 @@ SynthTrial walk_of(const std::string& id, std::uint64_t subject_seed, double dur
   return synthesize_walk(random_subject(id, subject_seed), c);
 }
 
+VelocitySample sample_at(const SynthTrial& st, const Kinematics& kin, Eigen::Index i) {
+  VelocitySample s;
+  s.t_s = st.trial.time_s(i);
+  s.z = kin.velocity.row(i).transpose();
+  return s;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -59,9 +66,7 @@ Result run_walk(const std::shared_ptr<const GaitModel>& model, const SynthTrial&
   history.reserve(static_cast<std::size_t>(st.trial.samples()));
   const double stride = st.truth.stride_time_s(0);
   for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
-    VelocitySample s;
-    s.t_s = st.trial.time_s(i);
-    s.z = kin.velocity.row(i).transpose();
+    VelocitySample s = sample_at(st, kin, i);
     est.step(s);
     const GaitEstimate& e = est.estimate();
     history.push_back(e);
@@ -114,9 +119,7 @@ double median_variance_scale(const std::shared_ptr<const GaitModel>& model, cons
   std::normal_distribution<double> n01;
   std::vector<double> scales;
   for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
-    VelocitySample s;
-    s.t_s = st.trial.time_s(i);
-    s.z = kin.velocity.row(i).transpose();
+    VelocitySample s = sample_at(st, kin, i);
     for (int c = 0; c < kChannels; ++c) s.z(c) += extra_sd * n01(rng);
     est.step(s);
     if (est.estimate().locked() && i > st.trial.samples() / 2) scales.push_back(est.estimate().variance_scale);
@@ -152,9 +155,7 @@ TEST(EstimatorSynthetic, WalkingFasterThanVMaxPinsVAtTheBoundAndIsFlagged) {
   GaitEstimator est(model, cfg);
   int at_bound = 0, tracked = 0, flagged = 0;
   for (Eigen::Index i = 0; i < st.trial.samples(); ++i) {
-    VelocitySample s;
-    s.t_s = st.trial.time_s(i);
-    s.z = kin.velocity.row(i).transpose();
+    VelocitySample s = sample_at(st, kin, i);
     est.step(s);
     const GaitEstimate& e = est.estimate();
     for (int k = 0; k < e.x.size(); ++k) {
