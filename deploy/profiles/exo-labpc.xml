@@ -32,6 +32,10 @@
   - Endpoint QoS is not repeated here: without gaitcast_<kind>_writer/reader profiles in the
     loaded file the services use the QoS built in code, which equals local.xml's (a test keeps
     them equal). Copy local.xml's data_writer/data_reader profiles in to override them.
+  - non_blocking_send (G33, docs/method.md): a datagram that does not fit into the socket's send
+    buffer is dropped (the reliable protocol repairs it) instead of blocking. The services write
+    synchronously, so a blocking send on a stalled link (a Wi-Fi driver holding frames while it
+    retries) would stop the estimator's 100 Hz loop.
   - leaseDuration 3 s / announcements every 1 s (defaults 20 s / 3 s): a restarted or
     unplugged peer is noticed within seconds, which matters on a device worn by a person.
 -->
@@ -42,12 +46,14 @@
         <transport_id>gaitcast_udp_exo</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>16</maxInitialPeersRange>
+        <non_blocking_send>true</non_blocking_send>
         <interfaceWhiteList><address>${GAITCAST_EXO_IP}</address></interfaceWhiteList>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>gaitcast_udp_labpc</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>16</maxInitialPeersRange>
+        <non_blocking_send>true</non_blocking_send>
         <interfaceWhiteList><address>${GAITCAST_LABPC_IP}</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

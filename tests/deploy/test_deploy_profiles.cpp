@@ -79,6 +79,8 @@ TEST(DeployProfiles, ExoLabpcIsUnicastWithBothHostsAsPeers) {
     ASSERT_NE(udp, nullptr);
     EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
     EXPECT_EQ(udp->maxInitialPeersRange, 16u);
+    // G33: a stalled link drops datagrams instead of blocking the services' write().
+    EXPECT_TRUE(udp->non_blocking_send);
     // Both hosts are 127.0.0.1 here; a LocatorList keeps one copy of equal locators.
     EXPECT_EQ(addresses(qos.wire_protocol().builtin.initialPeersList),
               std::vector<std::string>{"127.0.0.1"});

@@ -6,6 +6,8 @@
 //       side: r receipt, j its JointState's publish_mono_ns, p the estimator's publish time,
 //       js joint_seq, l locked, b bridging_gap)
 //   {"k":"ev", same fields}                    each GaitEvents received (--events; the lab PC)
+//   {"k":"ss", "r", "svc", "t", "pub", "rec", "miss", "ovr", "drop"}  each ServiceStatus (--statuses):
+//       the service, its stamp_ns and counters (published, received, missing, overruns, dropped)
 //   {"k":"poll", "t", "s", "j"}                every --poll-ms: the client library's judgement of
 //       the newest events (G50: "ok", "stale", ...) and the joint_publish_mono_ns it holds
 //   {"k":"hz", "t", "s", "age"}                every --horizon-ms: a horizon request's status
@@ -90,7 +92,7 @@ int run(int argc, char** argv) {
   int domain = 0;
   double duration = 60;
   int poll_ms = 10, horizon_ms = 50;
-  bool states = false, events = false, use_client = false;
+  bool states = false, events = false, statuses = false, use_client = false;
   std::string profile, subject = "exo01", out;
   app.add_option("--domain", domain)->required();
   app.add_option("--profile", profile, "Participant profile in $FASTRTPS_DEFAULT_PROFILES_FILE")->required();
@@ -99,6 +101,7 @@ int run(int argc, char** argv) {
   app.add_option("--duration", duration, "Stop after this long, s");
   app.add_flag("--states", states, "Log every GaitState (the exoskeleton side)");
   app.add_flag("--events", events, "Log every GaitEvents");
+  app.add_flag("--statuses", statuses, "Log every ServiceStatus (the services' counters)");
   app.add_flag("--client", use_client, "Poll the client library and send horizon requests (a controller)");
   app.add_option("--poll-ms", poll_ms)->check(CLI::Range(1, 1000));
   app.add_option("--horizon-ms", horizon_ms)->check(CLI::Range(10, 10000));
@@ -121,6 +124,16 @@ int run(int argc, char** argv) {
     auto participant = dds::Participant::create(pc);
     dds::Topic<msg::GaitStatePubSubType> st(participant, dds::kGaitStateTopic);
     dds::Topic<msg::GaitEventsPubSubType> ev(participant, dds::kGaitEventsTopic);
+    dds::Topic<msg::ServiceStatusPubSubType> ss(participant, dds::kServiceStatusTopic);
+    std::unique_ptr<dds::Reader<msg::ServiceStatusPubSubType>> status_reader;
+    if (statuses) {
+      status_reader = std::make_unique<dds::Reader<msg::ServiceStatusPubSubType>>(
+          ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
+            sink.add({{"k", "ss"}, {"r", svc::mono_ns()}, {"svc", s.service().to_string()}, {"t", s.stamp_ns()},
+                      {"pub", s.published()}, {"rec", s.received()}, {"miss", s.missing()}, {"ovr", s.overruns()},
+                      {"drop", s.dropped()}});
+          });
+    }
     std::unique_ptr<dds::Reader<msg::GaitStatePubSubType>> state_reader;
     std::unique_ptr<dds::Reader<msg::GaitEventsPubSubType>> events_reader;
     if (states) {

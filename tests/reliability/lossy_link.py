@@ -7,7 +7,8 @@ with the exo-labpc profile: encoder-bridge + estimator + an observer (gaitcast-l
 --states) in "exo", the prediction service + a controller (gaitcast-link-probe --events
 --client) in "labpc". This script, run again inside "labpc" (--drive), drops packets on the
 veth with nftables on input at both ends (`numgen random mod 100 < N drop`), in phases:
-clean, 5 % loss, 20 % loss, clean, a 2 s partition (every packet dropped), recovery; then judges
+clean, 5 % loss, 20 % loss, clean, a 2 s partition (every packet dropped), recovery, a 2 s
+stalled transmitter on the exo end (tc tbf at 1 kB/s holding every packet), recovery; then judges
 the probes' logs against the bounds below and writes OUT/summary.json.
 
     sudo tests/reliability/lossy_link.py --bin build/bin --model MODEL [--out DIR] [--json FILE]
@@ -65,7 +66,7 @@ def outer(args):
                        f"-c '{cfg}/exo/estimator.json' --model '{model}'",
            "--exo-bg", f"echo $$ > '{out}/bridge.pid'; {exo_env} exec '{bin_dir}/gaitcast-encoder-bridge' "
                        f"-c '{cfg}/exo/encoder-bridge.json'",
-           "--exo-bg", f"exec '{probe}' --domain {args.domain} --profile gaitcast_exo --states --out '{out}/exo.jsonl' "
+           "--exo-bg", f"exec '{probe}' --domain {args.domain} --profile gaitcast_exo --states --statuses --out '{out}/exo.jsonl' "
                        f"--duration {args.timeout}",
            "--labpc-bg", f"echo $$ > '{out}/prediction.pid'; GAITCAST_DDS_PROFILE=gaitcast_labpc exec "
                          f"'{bin_dir}/gaitcast-prediction' -c '{cfg}/labpc/prediction.json' --model '{model}'"
@@ -100,12 +101,20 @@ def nft(script, exo_ns):
 
 
 def set_link(mode, exo_ns):
-    """mode: None (clean), an int N (N % random loss each way) or "partition"."""
+    """mode: None (clean), an int N (N % random loss each way), "partition" or "stall"."""
+    # A stalled transmitter (a Wi-Fi driver retrying, a full radio queue): the exo end's queue
+    # drains at 1 kB/s and holds what it cannot send, so the senders' socket buffers fill up.
+    exo = ["ip", "netns", "exec", exo_ns, "tc", "qdisc"]
+    if mode == "stall":
+        subprocess.run(exo + ["replace", "dev", VETH["exo"], "root", "tbf", "rate", "8kbit", "burst", "1600",
+                              "limit", "10000000"], check=True)
+    else:
+        subprocess.run(exo + ["del", "dev", VETH["exo"], "root"], capture_output=True)  # none yet: fine
     rules = "flush chain inet gcloss in\n"
     rules += 'add rule inet gcloss in iifname "VETH" counter\n'  # every packet: the denominator
     if mode == "partition":
         rules += 'add rule inet gcloss in iifname "VETH" counter drop\n'
-    elif mode:
+    elif isinstance(mode, int):
         rules += f'add rule inet gcloss in iifname "VETH" numgen random mod 100 < {mode} counter drop\n'
     nft(rules, exo_ns)
 
@@ -161,7 +170,8 @@ def drive(args):
                 return 1
             time.sleep(0.05)
         plan = [("clean", None, 2.0), ("loss 5 %", 5, args.loss_s), ("loss 20 %", 20, args.loss_s),
-                ("clean again", None, 2.0), ("partition", "partition", 2.0), ("recovery", None, 3.0)]
+                ("clean again", None, 2.0), ("partition", "partition", 2.0), ("recovery", None, 3.0),
+                ("stalled link", "stall", 2.0), ("recovery after stall", None, 3.0)]
         for name, mode, seconds in plan:
             set_link(mode, exo_ns)
             start = time.monotonic_ns()

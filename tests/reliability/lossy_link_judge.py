@@ -11,9 +11,11 @@ OLD_AS_FRESH_MS = 400.0     # a poll calling data this old (since its JointState
 CURRENT_MS = 50.0           # "current": the controller holds data at most this old
 RECOVERY_MAX_MS = 1000.0    # partition end -> current again (issue 13)
 EXO_RATE_MIN = 0.95         # GaitStates on the exo side during the partition, of 100 Hz
+SERVICE_RATE_MIN_HZ = 95.0  # estimator and bridge "published" counters across an outage (100 Hz)
+MISSED_MAX = 0.05           # estimator steps missing (input gaps) or overrun across an outage
 EXO_GAP_MAX_MS = 60.0       # longest pause between two published GaitStates
 EXO_LATENCY_P99_MAX_MS = 10.0  # JointState -> GaitState on the exo side: one estimator period
-RSS_GROWTH_MAX_KIB = 2048   # estimator and bridge, partition and recovery vs just before
+RSS_GROWTH_MAX_KIB = 2048   # estimator and bridge, an outage and its recovery vs just before
 
 
 class Logs:
@@ -22,7 +24,7 @@ class Logs:
     def __init__(self, exo_path, labpc_path):
         self.paths = {"exo": exo_path, "labpc": labpc_path}
         self.offsets = {"exo": 0, "labpc": 0}
-        self.lines = {"st": [], "ev": [], "poll": [], "hz": []}
+        self.lines = {"st": [], "ev": [], "poll": [], "hz": [], "ss": []}
 
     def read(self):
         for side, path in self.paths.items():
@@ -63,10 +65,11 @@ def ms(ns):
 def exo_view(states, start, end):
     """The exoskeleton side between start and end: states published, longest pause, latency."""
     pub = sorted(s["p"] for s in states if start <= s["p"] < end)
-    gaps = [b - a for a, b in zip(pub, pub[1:])]
+    edges = [start] + pub + [end]  # a loop that stops stays paused until the window's end
+    gaps = [b - a for a, b in zip(edges, edges[1:])]
     lat = [s["p"] - s["j"] for s in states if start <= s["p"] < end]
     return {"states": len(pub), "rate_fraction": round(len(pub) / ((end - start) / 1e7), 3),
-            "max_gap_ms": ms(max(gaps) if gaps else end - start), "latency_p99_ms": ms(pct(lat, 0.99))}
+            "max_gap_ms": ms(max(gaps)), "latency_p99_ms": ms(pct(lat, 0.99))}
 
 
 def step_delivery(states, events, start, end):
@@ -82,15 +85,28 @@ def step_delivery(states, events, start, end):
             "e2e_p50_ms": ms(pct(e2e, 0.5)), "e2e_p99_ms": ms(pct(e2e, 0.99)), "e2e_max_ms": ms(max(e2e) if e2e else None)}
 
 
+def counters_across(statuses, service, t0, t1):
+    """A service's own counters from its last status before t0 to its first after t1: what it did
+    while the link was out, whether or not its samples reached anyone then."""
+    mine = sorted((s for s in statuses if s["svc"] == service), key=lambda s: s["t"])
+    a = next((s for s in reversed(mine) if s["t"] < t0), None)
+    b = next((s for s in mine if s["t"] > t1), None)
+    if not a or not b:
+        return None
+    dt = (b["t"] - a["t"]) / 1e9
+    return {"seconds": round(dt, 2), "published_hz": round((b["pub"] - a["pub"]) / dt, 1),
+            "missing": b["miss"] - a["miss"], "overruns": b["ovr"] - a["ovr"], "dropped": b["drop"] - a["drop"]}
+
+
 def judge(logs, phases, rss):
-    st, ev, polls, hz = (logs.lines[k] for k in ("st", "ev", "poll", "hz"))
+    st, ev, polls, hz, ss = (logs.lines[k] for k in ("st", "ev", "poll", "hz", "ss"))
     v = []
     out = {"phases": [], "violations": v}
     for p in phases:
         row = {"name": p["name"], "seconds": round((p["end"] - p["start"]) / 1e9, 2),
                "measured_loss": round(p["dropped"] / p["packets"], 4) if p["packets"] else None,
                "packets": p["packets"], "dropped": p["dropped"], "exo": exo_view(st, p["start"], p["end"])}
-        if p["mode"] != "partition":
+        if p["mode"] not in ("partition", "stall"):
             row.update(step_delivery(st, ev, p["start"], p["end"]))
         if isinstance(p["mode"], int):
             n = p["mode"]
@@ -100,59 +116,85 @@ def judge(logs, phases, rss):
                 v.append(f"{p['name']}: e2e p99 {row['e2e_p99_ms']} ms > {E2E_P99_MAX_MS[n]} ms")
         out["phases"].append(row)
 
-    part = next(p for p in phases if p["mode"] == "partition")
-    t0, t1 = part["start"], part["end"]
+    for i, p in enumerate(phases):
+        if p["mode"] in ("partition", "stall"):
+            out[p["name"]] = outage(p, phases[i + 1], st, ss, polls, hz, rss, v)
+    # A stalled link delivers a trickle of old samples, which the services judge by receipt time
+    # (G50): reported, not asserted (docs/reliability.md "Lossy and interrupted link").
+    stall = [(p["start"], phases[i + 1]["start"] + 1e9) for i, p in enumerate(phases) if p["mode"] == "stall"]
+    def old(q):
+        return q["s"] == "ok" and q["t"] - q["j"] > OLD_AS_FRESH_MS * 1e6
+    in_stall = [q["t"] - q["j"] for q in polls if old(q) and any(a <= q["t"] < b for a, b in stall)]
+    out["stall_old_data_called_fresh"] = {"polls": len(in_stall), "max_age_ms": ms(max(in_stall) if in_stall else None)}
+    old_fresh = [q["t"] - q["j"] for q in polls if phases[0]["start"] <= q["t"] and old(q)
+                 and not any(a <= q["t"] < b for a, b in stall)]
+    out["old_data_called_fresh"] = {"polls": len(old_fresh), "max_age_ms": ms(max(old_fresh) if old_fresh else None)}
+    if old_fresh:
+        v.append(f"{len(old_fresh)} polls called data older than {OLD_AS_FRESH_MS} ms ok "
+                 f"(oldest {out['old_data_called_fresh']['max_age_ms']} ms)")
+    return out
+
+
+def outage(part, rec, st, ss, polls, hz, rss, v):
+    """A phase in which nothing crosses the link (part) and the clean phase after it (rec)."""
+    name, t0, t1 = part["name"], part["start"], part["end"]
     stale = next((q["t"] for q in polls if q["t"] >= t0 and q["s"] != "ok"), None)
     hz_stale = next((h["t"] for h in hz if h["t"] >= t0 and h["s"] == "stale"), None)
     flag_ns = STALE_FLAG_MAX_MS * 1e6
     ok_during = sum(1 for q in polls if t0 + flag_ns <= q["t"] < t1 and q["s"] == "ok")
     hz_ok_during = sum(1 for h in hz if t0 + flag_ns <= h["t"] < t1 and h["s"] == "ok")
     exo = exo_view(st, t0, t1)
-    rec = next(p for p in phases if p["name"] == "recovery")
     current = next((q["t"] for q in polls if q["t"] >= t1 and q["s"] == "ok" and q["t"] - q["j"] <= CURRENT_MS * 1e6),
                    None)
     after = [q for q in polls if current is not None and current <= q["t"] < rec["end"]]
-    old_fresh = [q["t"] - q["j"] for q in polls if phases[0]["start"] <= q["t"] and q["s"] == "ok"
-                 and q["t"] - q["j"] > OLD_AS_FRESH_MS * 1e6]
     before = [r for r in rss if r["t"] < t0]
-    later = [r for r in rss if r["t"] >= t0]
+    later = [r for r in rss if t0 <= r["t"] < rec["end"]]
     growth = {}
-    for name in ("estimator", "bridge"):
-        b = before[-1][name] if before and before[-1][name] else None
-        m = max((r[name] for r in later if r[name]), default=None)
-        growth[name] = {"before_kib": b, "max_after_kib": m, "growth_kib": (m - b) if b and m else None}
-    out["partition"] = {
+    for proc in ("estimator", "bridge"):
+        b = before[-1][proc] if before and before[-1][proc] else None
+        m = max((r[proc] for r in later if r[proc]), default=None)
+        growth[proc] = {"before_kib": b, "max_after_kib": m, "growth_kib": (m - b) if b and m else None}
+    pr = {
         "stale_flagged_after_ms": ms(stale - t0) if stale else None,
         "horizon_stale_after_ms": ms(hz_stale - t0) if hz_stale else None,
         "ok_polls_during": ok_during, "ok_horizon_replies_during": hz_ok_during, "exo": exo,
         "recovery_ms": ms(current - t1) if current else None,
         "ok_fraction_after_recovery": round(sum(q["s"] == "ok" for q in after) / len(after), 3) if after else None,
         "rss": growth,
+        "estimator_counters": counters_across(ss, "estimator", t0, t1),
+        "bridge_counters": counters_across(ss, "encoder-bridge", t0, t1),
     }
-    out["old_data_called_fresh"] = {"polls": len(old_fresh), "max_age_ms": ms(max(old_fresh) if old_fresh else None)}
-    pr = out["partition"]
+    # Everywhere: the exoskeleton's services keep their 100 Hz (their own counters), the link is
+    # current again within RECOVERY_MAX_MS, memory stays flat.
+    for proc in ("estimator", "bridge"):
+        c = pr[f"{proc}_counters"]
+        if not c or c["published_hz"] < SERVICE_RATE_MIN_HZ:
+            v.append(f"{name}: the {proc} did not keep {SERVICE_RATE_MIN_HZ} Hz across it ({c})")
+        elif proc == "estimator" and c["missing"] + c["overruns"] > MISSED_MAX * 100 * c["seconds"]:
+            v.append(f"{name}: the estimator missed {c['missing']} inputs and overran {c['overruns']} steps ({c})")
+    if current is None or pr["recovery_ms"] > RECOVERY_MAX_MS:
+        v.append(f"after {name}: not current within {RECOVERY_MAX_MS} ms ({pr['recovery_ms']})")
+    for proc, g in growth.items():
+        if g["growth_kib"] is None or g["growth_kib"] > RSS_GROWTH_MAX_KIB:
+            v.append(f"{name}: {proc} RSS grew {g['growth_kib']} KiB (> {RSS_GROWTH_MAX_KIB})")
+    if part["mode"] == "stall":
+        # Reported only: a stalled queue still trickles old samples out, judged fresh by receipt
+        # (G50); and local subscribers share the estimator's full socket meanwhile.
+        return pr
     if stale is None or pr["stale_flagged_after_ms"] > STALE_FLAG_MAX_MS:
-        v.append(f"partition: the client did not call the data stale within {STALE_FLAG_MAX_MS} ms "
+        v.append(f"{name}: the client did not call the data stale within {STALE_FLAG_MAX_MS} ms "
                  f"({pr['stale_flagged_after_ms']})")
     if hz_stale is None or pr["horizon_stale_after_ms"] > HORIZON_STALE_MAX_MS:
-        v.append(f"partition: no estimate_stale horizon reply within {HORIZON_STALE_MAX_MS} ms "
+        v.append(f"{name}: no estimate_stale horizon reply within {HORIZON_STALE_MAX_MS} ms "
                  f"({pr['horizon_stale_after_ms']})")
     if ok_during or hz_ok_during:
-        v.append(f"partition: {ok_during} polls and {hz_ok_during} horizon replies said ok with no data crossing")
-    if old_fresh:
-        v.append(f"{len(old_fresh)} polls called data older than {OLD_AS_FRESH_MS} ms ok "
-                 f"(oldest {out['old_data_called_fresh']['max_age_ms']} ms)")
+        v.append(f"{name}: {ok_during} polls and {hz_ok_during} horizon replies said ok with no data crossing")
     if exo["rate_fraction"] < EXO_RATE_MIN or exo["max_gap_ms"] > EXO_GAP_MAX_MS:
-        v.append(f"partition: the exoskeleton side published {exo['states']} states "
+        v.append(f"{name}: the exoskeleton side published {exo['states']} states "
                  f"({exo['rate_fraction']} of 100 Hz), longest pause {exo['max_gap_ms']} ms")
     if exo["latency_p99_ms"] is None or exo["latency_p99_ms"] > EXO_LATENCY_P99_MAX_MS:
-        v.append(f"partition: exo JointState -> GaitState p99 {exo['latency_p99_ms']} ms > {EXO_LATENCY_P99_MAX_MS}")
-    if current is None or pr["recovery_ms"] > RECOVERY_MAX_MS:
-        v.append(f"recovery: not current within {RECOVERY_MAX_MS} ms ({pr['recovery_ms']})")
-    for name, g in growth.items():
-        if g["growth_kib"] is None or g["growth_kib"] > RSS_GROWTH_MAX_KIB:
-            v.append(f"{name}: RSS grew {g['growth_kib']} KiB during the partition (> {RSS_GROWTH_MAX_KIB})")
-    return out
+        v.append(f"{name}: exo JointState -> GaitState p99 {exo['latency_p99_ms']} ms > {EXO_LATENCY_P99_MAX_MS}")
+    return pr
 
 
 def table(s):
@@ -163,11 +205,17 @@ def table(s):
         e = f"{p['e2e_p50_ms']} / {p['e2e_p99_ms']} / {p['e2e_max_ms']}" if "offered" in p else "-"
         loss = f"{100 * p['measured_loss']:.1f} %" if p["measured_loss"] is not None else "-"
         lines.append(f"| {p['name']} | {loss} | {d} | {e} | {p['exo']['states']}, {p['exo']['max_gap_ms']} |")
-    pr = s["partition"]
-    lines.append(f"partition: stale flagged after {pr['stale_flagged_after_ms']} ms, estimate_stale reply after "
-                 f"{pr['horizon_stale_after_ms']} ms, recovery {pr['recovery_ms']} ms, exo "
-                 f"{pr['exo']['rate_fraction']} of 100 Hz (JointState->GaitState p99 {pr['exo']['latency_p99_ms']} ms), "
-                 f"RSS " + ", ".join(f"{k} {g['before_kib']} -> {g['max_after_kib']} KiB" for k, g in pr["rss"].items()))
-    o = s["old_data_called_fresh"]
-    lines.append(f"old data called fresh: {o['polls']} polls (oldest {o['max_age_ms']} ms)")
+    for name in ("partition", "stalled link"):
+        pr = s.get(name)
+        if not pr:
+            continue
+        lines.append(f"{name}: stale flagged after {pr['stale_flagged_after_ms']} ms, estimate_stale reply after "
+                     f"{pr['horizon_stale_after_ms']} ms, recovery {pr['recovery_ms']} ms, exo "
+                     f"{pr['exo']['rate_fraction']} of 100 Hz (JointState->GaitState p99 {pr['exo']['latency_p99_ms']} ms,"
+                     f" longest pause {pr['exo']['max_gap_ms']} ms as received on the exo), estimator counters "
+                     f"{pr['estimator_counters']}, bridge counters {pr['bridge_counters']}, RSS "
+                     + ", ".join(f"{k} {g['before_kib']} -> {g['max_after_kib']} KiB" for k, g in pr["rss"].items()))
+    o, so = s["old_data_called_fresh"], s["stall_old_data_called_fresh"]
+    lines.append(f"old data called fresh: {o['polls']} polls (oldest {o['max_age_ms']} ms); during the stall "
+                 f"(not asserted): {so['polls']} polls (oldest {so['max_age_ms']} ms)")
     return "\n".join(lines)
