@@ -12,13 +12,17 @@ target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_service_common CLI11
 add_executable(gaitcast-link-probe link_probe.cpp)
 target_link_libraries(gaitcast-link-probe PRIVATE gaitcast_service_common gaitcast::client CLI11::CLI11)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-# ~27 s; root only (exit 77 skipped otherwise). Serial: seven DDS processes in two namespaces.
-add_test(NAME reliability_lossy_link
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lossy_link.py
-          --bin $<TARGET_FILE_DIR:gaitcast-estimator> --model ${CMAKE_BINARY_DIR}/tests/deploy/services/model.json
-          --out ${CMAKE_CURRENT_BINARY_DIR}/lossy-link --domain 176)
-set_tests_properties(reliability_lossy_link PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
-                     FIXTURES_REQUIRED services_model LABELS "reliability;dds;netns;services")
+# ~31 s; root only (exit 77 skipped otherwise). Serial: seven DDS processes in two namespaces.
+# Not in sanitizer builds: it asserts rates, latencies and flat RSS, which ASan's slowdown and
+# quarantine change; the normal build, which CI runs, tests them.
+if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ)
+  add_test(NAME reliability_lossy_link
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lossy_link.py
+            --bin $<TARGET_FILE_DIR:gaitcast-estimator> --model ${CMAKE_BINARY_DIR}/tests/deploy/services/model.json
+            --out ${CMAKE_CURRENT_BINARY_DIR}/lossy-link --domain 176)
+  set_tests_properties(reliability_lossy_link PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                       FIXTURES_REQUIRED services_model LABELS "reliability;dds;netns;services")
+endif()
 
 option(GAITCAST_SOAK "Add the soak ctest (label soak, ~2.5 minutes)" OFF)
 set(GAITCAST_SOAK_SECONDS 120 CACHE STRING "Measured seconds of the soak ctest")
