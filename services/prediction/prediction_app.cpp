@@ -73,9 +73,11 @@ void PredictionApp::state_loop() {
   std::int64_t next_expiry = svc::mono_ns() + 1'000'000'000;
   for (;;) {
     auto item = states_.pop_for(std::chrono::milliseconds(100));
-    if (item && svc::mono_ns() - item->receipt_ns > max_age_ns) {
+    if (item) item->queued_ns = queued_ns(*item);
+    if (item && svc::mono_ns() - (item->receipt_ns - item->queued_ns) > max_age_ns) {
       // G31: behind by more than a reply may be (estimate_stale): events from it would be old
-      // data served as fresh. Dropping it is what lets the queue catch up.
+      // data served as fresh. Dropping it is what lets the queue catch up. G34: time queued on
+      // the way (a stalled link trickling old states out) counts as age too.
       ++stale_dropped_;
     } else if (item) {
       watchdog_.begin(1, svc::mono_ns());
@@ -89,9 +91,24 @@ void PredictionApp::state_loop() {
     next_expiry = now + 1'000'000'000;
     for (const auto& id : store_.expire(now - timeout_ns)) {
       tracks_.erase(id);
+      transit_.erase(id);
       ctx_.log->info("subject {}: no estimate for {} s, forgotten", id, config_.subject_timeout_s);
     }
   }
+}
+
+std::int64_t PredictionApp::queued_ns(const StateItem& item) {
+  const std::string_view id(item.state.subject_id().c_str(), item.state.subject_id().size());
+  auto it = transit_.find(id);
+  if (it == transit_.end()) {
+    // Bounded like tracks_: a subject over the limit is refused by handle_state anyway.
+    if (transit_.size() >= static_cast<std::size_t>(config_.max_subjects)) return 0;
+    it = transit_.emplace(std::string(id), Transit{item.writer, TransitDelay{}}).first;
+  } else if (it->second.writer != item.writer) {
+    it->second.writer = item.writer;
+    it->second.delay.reset();
+  }
+  return it->second.delay.excess(item.state.publish_mono_ns(), item.receipt_ns);
 }
 
 void PredictionApp::handle_state(StateItem& item) {
@@ -135,7 +152,7 @@ void PredictionApp::handle_state(StateItem& item) {
   scratch_.mode = s.mode();
   scratch_.state_seq = s.seq();
   scratch_.stamp_ns = s.stamp_ns();
-  scratch_.receipt_mono_ns = item.receipt_ns;
+  scratch_.receipt_mono_ns = item.receipt_ns - item.queued_ns;  // G34: replies' age includes it
 
   // Events first: they are what a controller waits for.
   events_msg_.subject_id(s.subject_id());

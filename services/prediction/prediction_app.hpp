@@ -25,6 +25,7 @@
 #include "prediction/prediction_config.hpp"
 #include "prediction/request_handler.hpp"
 #include "prediction/subject_store.hpp"
+#include "prediction/transit_delay.hpp"
 #include "runtime/bounded_queue.hpp"
 #include "runtime/rate_limited_log.hpp"
 
@@ -41,6 +42,7 @@ class PredictionApp {
     msg::GaitState state;
     std::int64_t receipt_ns = 0;
     eprosima::fastrtps::rtps::GUID_t writer;
+    std::int64_t queued_ns = 0;  // G34: transit beyond the usual, counted as age
   };
   using Replier = dds::Replier<msg::HorizonRequestPubSubType, msg::HorizonReplyPubSubType>;
   /// Per-subject bookkeeping of the state thread.
@@ -50,7 +52,14 @@ class PredictionApp {
     std::uint64_t events_seq = 0;
   };
 
+  /// Per-subject transit of the states (G34): from one writer, reset when another takes over.
+  struct Transit {
+    eprosima::fastrtps::rtps::GUID_t writer;
+    TransitDelay delay;
+  };
+
   void state_loop();
+  std::int64_t queued_ns(const StateItem& item);
   void handle_state(StateItem& item);
   void request_loop(int watchdog_slot);
   void publish_status();
@@ -69,6 +78,7 @@ class PredictionApp {
 
   // State thread only.
   std::map<std::string, Track, std::less<>> tracks_;
+  std::map<std::string, Transit, std::less<>> transit_;
   StateSnapshot scratch_;
   EventPrediction events_;
   msg::GaitEvents events_msg_;

@@ -8,7 +8,7 @@ with the exo-labpc profile: encoder-bridge + estimator + an observer (gaitcast-l
 --client) in "labpc". This script, run again inside "labpc" (--drive), drops packets on the
 veth with nftables on input at both ends (`numgen random mod 100 < N drop`), in phases:
 clean, 5 % loss, 20 % loss, clean, a 2 s partition (every packet dropped), recovery, a 2 s
-stalled transmitter on the exo end (tc tbf at 1 kB/s holding every packet), recovery; then judges
+stalled transmitter on the exo end (tc tbf at 10 kB/s holding every packet), recovery; then judges
 the probes' logs against the bounds below and writes OUT/summary.json.
 
     sudo tests/reliability/lossy_link.py --bin build/bin --model MODEL [--out DIR] [--json FILE]
@@ -103,10 +103,10 @@ def nft(script, exo_ns):
 def set_link(mode, exo_ns):
     """mode: None (clean), an int N (N % random loss each way), "partition" or "stall"."""
     # A stalled transmitter (a Wi-Fi driver retrying, a full radio queue): the exo end's queue
-    # drains at 1 kB/s and holds what it cannot send, so the senders' socket buffers fill up.
+    # drains at 10 kB/s and holds what it cannot send, so the senders' socket buffers fill up.
     exo = ["ip", "netns", "exec", exo_ns, "tc", "qdisc"]
     if mode == "stall":
-        subprocess.run(exo + ["replace", "dev", VETH["exo"], "root", "tbf", "rate", "8kbit", "burst", "1600",
+        subprocess.run(exo + ["replace", "dev", VETH["exo"], "root", "tbf", "rate", "80kbit", "burst", "1600",
                               "limit", "10000000"], check=True)
     else:
         subprocess.run(exo + ["del", "dev", VETH["exo"], "root"], capture_output=True)  # none yet: fine

@@ -119,15 +119,8 @@ def judge(logs, phases, rss):
     for i, p in enumerate(phases):
         if p["mode"] in ("partition", "stall"):
             out[p["name"]] = outage(p, phases[i + 1], st, ss, polls, hz, rss, v)
-    # A stalled link delivers a trickle of old samples, which the services judge by receipt time
-    # (G50): reported, not asserted (docs/reliability.md "Lossy and interrupted link").
-    stall = [(p["start"], phases[i + 1]["start"] + 1e9) for i, p in enumerate(phases) if p["mode"] == "stall"]
-    def old(q):
-        return q["s"] == "ok" and q["t"] - q["j"] > OLD_AS_FRESH_MS * 1e6
-    in_stall = [q["t"] - q["j"] for q in polls if old(q) and any(a <= q["t"] < b for a, b in stall)]
-    out["stall_old_data_called_fresh"] = {"polls": len(in_stall), "max_age_ms": ms(max(in_stall) if in_stall else None)}
-    old_fresh = [q["t"] - q["j"] for q in polls if phases[0]["start"] <= q["t"] and old(q)
-                 and not any(a <= q["t"] < b for a, b in stall)]
+    old_fresh = [q["t"] - q["j"] for q in polls if phases[0]["start"] <= q["t"] and q["s"] == "ok"
+                 and q["t"] - q["j"] > OLD_AS_FRESH_MS * 1e6]
     out["old_data_called_fresh"] = {"polls": len(old_fresh), "max_age_ms": ms(max(old_fresh) if old_fresh else None)}
     if old_fresh:
         v.append(f"{len(old_fresh)} polls called data older than {OLD_AS_FRESH_MS} ms ok "
@@ -177,10 +170,6 @@ def outage(part, rec, st, ss, polls, hz, rss, v):
     for proc, g in growth.items():
         if g["growth_kib"] is None or g["growth_kib"] > RSS_GROWTH_MAX_KIB:
             v.append(f"{name}: {proc} RSS grew {g['growth_kib']} KiB (> {RSS_GROWTH_MAX_KIB})")
-    if part["mode"] == "stall":
-        # Reported only: a stalled queue still trickles old samples out, judged fresh by receipt
-        # (G50); and local subscribers share the estimator's full socket meanwhile.
-        return pr
     if stale is None or pr["stale_flagged_after_ms"] > STALE_FLAG_MAX_MS:
         v.append(f"{name}: the client did not call the data stale within {STALE_FLAG_MAX_MS} ms "
                  f"({pr['stale_flagged_after_ms']})")
@@ -189,6 +178,8 @@ def outage(part, rec, st, ss, polls, hz, rss, v):
                  f"({pr['horizon_stale_after_ms']})")
     if ok_during or hz_ok_during:
         v.append(f"{name}: {ok_during} polls and {hz_ok_during} horizon replies said ok with no data crossing")
+    if part["mode"] == "stall":
+        return pr  # same-host subscribers share the estimator's full socket then (G33)
     if exo["rate_fraction"] < EXO_RATE_MIN or exo["max_gap_ms"] > EXO_GAP_MAX_MS:
         v.append(f"{name}: the exoskeleton side published {exo['states']} states "
                  f"({exo['rate_fraction']} of 100 Hz), longest pause {exo['max_gap_ms']} ms")
@@ -215,7 +206,6 @@ def table(s):
                      f" longest pause {pr['exo']['max_gap_ms']} ms as received on the exo), estimator counters "
                      f"{pr['estimator_counters']}, bridge counters {pr['bridge_counters']}, RSS "
                      + ", ".join(f"{k} {g['before_kib']} -> {g['max_after_kib']} KiB" for k, g in pr["rss"].items()))
-    o, so = s["old_data_called_fresh"], s["stall_old_data_called_fresh"]
-    lines.append(f"old data called fresh: {o['polls']} polls (oldest {o['max_age_ms']} ms); during the stall "
-                 f"(not asserted): {so['polls']} polls (oldest {so['max_age_ms']} ms)")
+    o = s["old_data_called_fresh"]
+    lines.append(f"old data called fresh: {o['polls']} polls (oldest {o['max_age_ms']} ms)")
     return "\n".join(lines)
