@@ -155,6 +155,7 @@ def outage(part, rec, st, ss, polls, hz, rss, v):
         "ok_fraction_after_recovery": round(sum(q["s"] == "ok" for q in after) / len(after), 3) if after else None,
         "rss": growth,
         "estimator_counters": counters_across(ss, "estimator", t0, t1),
+        "estimator_counters_after": counters_across(ss, "estimator", t1, rec["end"] - 1.1e9),
         "bridge_counters": counters_across(ss, "encoder-bridge", t0, t1),
     }
     # Everywhere: the exoskeleton's services keep their 100 Hz (their own counters), the link is
@@ -165,6 +166,9 @@ def outage(part, rec, st, ss, polls, hz, rss, v):
             v.append(f"{name}: the {proc} did not keep {SERVICE_RATE_MIN_HZ} Hz across it ({c})")
         elif proc == "estimator" and c["missing"] + c["overruns"] > MISSED_MAX * 100 * c["seconds"]:
             v.append(f"{name}: the estimator missed {c['missing']} inputs and overran {c['overruns']} steps ({c})")
+    c = pr["estimator_counters_after"]  # status periods inside the recovery phase
+    if not c or c["published_hz"] < SERVICE_RATE_MIN_HZ:
+        v.append(f"after {name}: the estimator did not keep {SERVICE_RATE_MIN_HZ} Hz ({c})")
     if current is None or pr["recovery_ms"] > RECOVERY_MAX_MS:
         v.append(f"after {name}: not current within {RECOVERY_MAX_MS} ms ({pr['recovery_ms']})")
     for proc, g in growth.items():
