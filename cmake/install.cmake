@@ -44,7 +44,11 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml ${PROJECT_SOURCE_D
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/config/ DESTINATION ${GAITCAST_DATA_DIR}/config COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/env/ DESTINATION ${GAITCAST_DATA_DIR}/env COMPONENT runtime)
 # The units name /usr/local/bin (a source install); installed, they name this prefix's bindir.
-file(GLOB gaitcast_units ${PROJECT_SOURCE_DIR}/deploy/systemd/*.service ${PROJECT_SOURCE_DIR}/deploy/systemd/*.target)
+file(GLOB gaitcast_units ${PROJECT_SOURCE_DIR}/deploy/systemd/*.service ${PROJECT_SOURCE_DIR}/deploy/systemd/*.target
+     ${PROJECT_SOURCE_DIR}/deploy/systemd/*.path)
+if(NOT TARGET gaitcast-dashboard)
+  list(FILTER gaitcast_units EXCLUDE REGEX "gaitcast-dashboard[.]service$")
+endif()
 install(CODE "
   foreach(unit ${gaitcast_units})
     file(READ \${unit} text)
@@ -53,5 +57,19 @@ install(CODE "
     file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/\${name}\" \"\${text}\")
     message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/\${name}\")
   endforeach()" COMPONENT runtime)
+# The working default of a package install: /etc/gaitcast/gaitcast.env (the local profile) and
+# its config folder /etc/gaitcast/local (deploy/debian/conffiles lists them). /etc for the /usr
+# prefix (the package), PREFIX/etc for any other (a test prefix must not write the host's /etc).
+set(gaitcast_local_configs encoder-bridge estimator prediction dashboard)
+list(TRANSFORM gaitcast_local_configs PREPEND ${PROJECT_SOURCE_DIR}/deploy/config/local/)
+list(TRANSFORM gaitcast_local_configs APPEND .json)
+install(CODE "
+  set(etc \"\${CMAKE_INSTALL_PREFIX}/etc\")
+  if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+    set(etc /etc)
+  endif()
+  file(INSTALL DESTINATION \"\${etc}/gaitcast\" TYPE FILE RENAME gaitcast.env
+       FILES \"${PROJECT_SOURCE_DIR}/deploy/systemd/env/local.env\")
+  file(INSTALL DESTINATION \"\${etc}/gaitcast/local\" TYPE FILE FILES ${gaitcast_local_configs})" COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/gaitcast.sysusers.conf DESTINATION lib/sysusers.d
         RENAME gaitcast.conf COMPONENT runtime)

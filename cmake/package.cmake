@@ -27,11 +27,14 @@ set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
 # fastdds: the units' ExecStartPre `fastdds shm clean`; python3: the ctypes module;
-# libjs-chart.js: the file gaitcast-dashboard serves to its page.
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "fastdds-tools, python3, libjs-chart.js")
+# libjs-chart.js: the file gaitcast-dashboard serves to its page; adduser: postinst's gaitcast
+# user where systemd-sysusers is absent (a chroot or container without systemd).
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "fastdds-tools, python3, libjs-chart.js, adduser")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "systemd")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "gaitcast (= ${PROJECT_VERSION}), libeigen3-dev, libnlopt-cxx-dev, nlohmann-json3-dev")
+# conffiles: /etc/gaitcast's defaults (cmake/install.cmake), kept when changed, asked on upgrade.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA
-    ${PROJECT_SOURCE_DIR}/deploy/debian/postinst ${PROJECT_SOURCE_DIR}/deploy/debian/postrm)
+    ${PROJECT_SOURCE_DIR}/deploy/debian/postinst ${PROJECT_SOURCE_DIR}/deploy/debian/prerm
+    ${PROJECT_SOURCE_DIR}/deploy/debian/postrm ${PROJECT_SOURCE_DIR}/deploy/debian/conffiles)
 include(CPack)

@@ -30,5 +30,7 @@ set_tests_properties(client_install PROPERTIES TIMEOUT 120 LABELS "client;deploy
 if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ)
   add_test(NAME client_package
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package-test)
-  set_tests_properties(client_package PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS deploy)
+  # Its .deb files stay for deploy_package_systemd (tests/deploy), which installs them.
+  set_tests_properties(client_package PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77 LABELS deploy
+                       FIXTURES_SETUP deb_package)
 endif()

@@ -112,6 +112,16 @@ set_tests_properties(deploy_record PROPERTIES TIMEOUT 60 LABELS "deploy;dds"
 # --- systemd units and the render script's refusals ----------------------------------------
 add_test(NAME deploy_systemd_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh)
 set_tests_properties(deploy_systemd_verify PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS deploy)
+# The runtime .deb of client_package installed by dpkg into overlays of /etc, /usr, /var in a
+# private namespace, its units verified and run as they say (package_systemd_test.sh). Plain
+# builds only, like client_package.
+if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ AND TARGET gaitcast-dashboard)
+  add_test(NAME deploy_package_systemd
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_systemd_test.sh ${PROJECT_BINARY_DIR}/tests/client/package-test
+                   ${deploy_out}/services/model.json ${deploy_out}/package-systemd)
+  set_tests_properties(deploy_package_systemd PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED "deb_package;services_model" LABELS "deploy;dds;services")
+endif()
 add_test(NAME deploy_render_refuses_missing_values
          COMMAND ${deploy_dir}/profiles/render ${deploy_dir}/profiles/exo-labpc.xml
                  -o ${deploy_out}/profiles/never-written.xml -s GAITCAST_EXO_IP=10.0.0.1)

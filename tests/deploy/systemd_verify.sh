@@ -7,10 +7,10 @@ src="$(cd "$(dirname "$0")/../../deploy/systemd" && pwd)"
 command -v systemd-analyze >/dev/null || { echo "SKIP: systemd-analyze not found"; exit 77; }
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-for f in "$src"/*.service "$src"/*.target; do
+for f in "$src"/*.service "$src"/*.target "$src"/*.path; do
   sed 's|/usr/local/bin/gaitcast-[a-z-]*|/bin/true|' "$f" >"$tmp/$(basename "$f")"
 done
-out="$(cd "$tmp" && SYSTEMD_LOG_LEVEL=notice systemd-analyze verify ./*.service ./*.target 2>&1 || true)"
+out="$(cd "$tmp" && SYSTEMD_LOG_LEVEL=notice systemd-analyze verify ./*.service ./*.target ./*.path 2>&1 || true)"
 # Only complaints about our files count (not about the host's own units).
 bad="$(grep -F "$tmp" <<<"$out" || true)"
 bad="$bad$(grep -E '^gaitcast' <<<"$out" || true)"
