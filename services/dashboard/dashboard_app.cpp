@@ -48,18 +48,16 @@ DashboardApp::DashboardApp(const DashboardConfig& config, svc::ServiceContext& c
 
   participant_ = dds::Participant::create(svc::participant_config(config.common, "gaitcast-dashboard"));
   // Each callback only copies the sample into the store under its mutex (reader.hpp's rule).
+  // gait_state and gait_events with the sensor QoS (best effort, keep last), and no joint_state
+  // reader: a viewer adds no repairs or extra sends to the services' chain (G53).
   state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateTopic);
   state_reader_ = std::make_unique<dds::Reader<msg::GaitStatePubSubType>>(
-      *state_topic_, dds::StreamKind::kEstimate,
+      *state_topic_, dds::StreamKind::kSensor,
       [this](msg::GaitState&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), svc::mono_ns()); });
   events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsTopic);
   events_reader_ = std::make_unique<dds::Reader<msg::GaitEventsPubSubType>>(
-      *events_topic_, dds::StreamKind::kEstimate,
+      *events_topic_, dds::StreamKind::kSensor,
       [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(std::move(e), svc::mono_ns()); });
-  joint_topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
-  joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(
-      *joint_topic_, dds::StreamKind::kSensor,
-      [this](msg::JointState&& j, const dds::fdds::SampleInfo&) { store_->add(j, svc::mono_ns()); });
   sensed_topic_ = std::make_unique<dds::Topic<msg::SensedGaitEventPubSubType>>(participant_, dds::kSensedEventTopic);
   sensed_reader_ = std::make_unique<dds::Reader<msg::SensedGaitEventPubSubType>>(
       *sensed_topic_, dds::StreamKind::kEvent,
@@ -95,7 +93,6 @@ DashboardApp::~DashboardApp() {
   // Readers before the store their callbacks write to.
   state_reader_.reset();
   events_reader_.reset();
-  joint_reader_.reset();
   sensed_reader_.reset();
   status_reader_.reset();
 }

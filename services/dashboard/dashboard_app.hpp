@@ -1,7 +1,7 @@
 #pragma once
 /// @file dashboard_app.hpp
-/// @brief gaitcast-dashboard: reads gait_state, gait_events, joint_state, sensed_events and
-/// service_status for all subjects and serves them over HTTP (page, JSON, server-sent events).
+/// @brief gaitcast-dashboard: reads gait_state, gait_events, sensed_events and service_status
+/// for all subjects and serves them over HTTP (page, JSON, server-sent events).
 
 #include <atomic>
 #include <condition_variable>
@@ -47,12 +47,10 @@ class DashboardApp {
   dds::ParticipantPtr participant_;
   std::unique_ptr<dds::Topic<msg::GaitStatePubSubType>> state_topic_;
   std::unique_ptr<dds::Topic<msg::GaitEventsPubSubType>> events_topic_;
-  std::unique_ptr<dds::Topic<msg::JointStatePubSubType>> joint_topic_;
   std::unique_ptr<dds::Topic<msg::SensedGaitEventPubSubType>> sensed_topic_;
   std::unique_ptr<dds::Topic<msg::ServiceStatusPubSubType>> status_topic_;
   std::unique_ptr<dds::Reader<msg::GaitStatePubSubType>> state_reader_;
   std::unique_ptr<dds::Reader<msg::GaitEventsPubSubType>> events_reader_;
-  std::unique_ptr<dds::Reader<msg::JointStatePubSubType>> joint_reader_;
   std::unique_ptr<dds::Reader<msg::SensedGaitEventPubSubType>> sensed_reader_;
   std::unique_ptr<dds::Reader<msg::ServiceStatusPubSubType>> status_reader_;
 

@@ -62,6 +62,7 @@ void DashboardStore::add(msg::GaitState&& s, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
   Slot* sl = slot(s.subject_id().to_string(), now_ns);
   if (sl == nullptr) return;
+  add_angles(*sl, s);
   sl->state = std::move(s);  // assigns into the held one after the first
   sl->state_receipt_ns = now_ns;
   ++sl->states;
@@ -76,26 +77,25 @@ void DashboardStore::add(msg::GaitEvents&& e, std::int64_t now_ns) {
   ++sl->event_samples;
 }
 
-void DashboardStore::add(const msg::JointState& j, std::int64_t now_ns) {
+// The measured angles are the ones each GaitState carries (the JointState the estimator used),
+// so the dashboard needs no joint_state reader and the bridge sends each sample to the estimator
+// only (G53). While bridging a gap they are predicted, not measured: not drawn.
+void DashboardStore::add_angles(Slot& sl, const msg::GaitState& s) {
+  if (s.bridging_gap()) return;
   AngleSample a;
-  a.stamp_ns = j.stamp_ns();
+  a.stamp_ns = s.stamp_ns();
   for (int c = 0; c < 6; ++c) {
-    a.angle_rad[c] = j.angle_rad()[c];
-    if (j.angle_valid()[c] && std::isfinite(a.angle_rad[c])) a.valid |= static_cast<std::uint8_t>(1u << c);
+    a.angle_rad[c] = s.angle_rad()[c];
+    if (s.angle_valid()[c] && std::isfinite(a.angle_rad[c])) a.valid |= static_cast<std::uint8_t>(1u << c);
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  Slot* sl = slot(j.subject_id().to_string(), now_ns);
-  if (sl == nullptr) return;
-  sl->joint_receipt_ns = now_ns;
-  ++sl->joints;
-  if (!sl->angles.empty() && a.stamp_ns <= sl->angles.back().stamp_ns) {
+  if (!sl.angles.empty() && a.stamp_ns <= sl.angles.back().stamp_ns) {
     // Far back: a restarted source (another clock), its old history is dropped. Slightly
     // back: a late or duplicate sample (best effort), not plotted.
-    if (a.stamp_ns > sl->angles.back().stamp_ns - kKeepAnglesNs) return;
-    sl->angles.clear();
+    if (a.stamp_ns > sl.angles.back().stamp_ns - kKeepAnglesNs) return;
+    sl.angles.clear();
   }
-  sl->angles.push_back(a);
-  while (sl->angles.front().stamp_ns < a.stamp_ns - kKeepAnglesNs) sl->angles.pop_front();
+  sl.angles.push_back(a);
+  while (sl.angles.front().stamp_ns < a.stamp_ns - kKeepAnglesNs) sl.angles.pop_front();
 }
 
 void DashboardStore::add(const msg::SensedGaitEvent& e, std::int64_t now_ns) {
@@ -181,11 +181,10 @@ json DashboardStore::everything(std::int64_t now_ns) {
 
 json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t now_ns) const {
   json p = {{"id", id},
-            {"counts", {{"gait_state", s.states}, {"gait_events", s.event_samples}, {"joint_state", s.joints},
+            {"counts", {{"gait_state", s.states}, {"gait_events", s.event_samples},
                         {"sensed_events", s.sensed_total}}},
             {"age_s", {{"gait_state", s.state ? seconds(now_ns - s.state_receipt_ns) : -1.0},
-                       {"gait_events", s.events ? seconds(now_ns - s.events_receipt_ns) : -1.0},
-                       {"joint_state", s.joints ? seconds(now_ns - s.joint_receipt_ns) : -1.0}}}};
+                       {"gait_events", s.events ? seconds(now_ns - s.events_receipt_ns) : -1.0}}}};
   json names = json::array();
   for (int c = 0; c < kChannels; ++c) names.push_back(channel_name(c));
   p["channels"] = names;

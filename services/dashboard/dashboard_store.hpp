@@ -34,7 +34,6 @@ class DashboardStore {
   // beyond max_subjects are counted in rejected_subjects(), not stored.
   void add(msg::GaitState&& s, std::int64_t now_ns);
   void add(msg::GaitEvents&& e, std::int64_t now_ns);
-  void add(const msg::JointState& j, std::int64_t now_ns);
   void add(const msg::SensedGaitEvent& e, std::int64_t now_ns);
   void add(msg::ServiceStatus&& s, std::int64_t now_ns);
 
@@ -66,11 +65,10 @@ class DashboardStore {
     std::int64_t state_receipt_ns = 0;
     std::optional<msg::GaitEvents> events;
     std::int64_t events_receipt_ns = 0;
-    std::deque<AngleSample> angles;  // the last ~1.5 s of measured angles
-    std::int64_t joint_receipt_ns = 0;
+    std::deque<AngleSample> angles;  // the last ~1.5 s of measured angles (from the GaitStates)
     std::deque<Sensed> sensed;       // the last few foot-sensor events
     std::int64_t last_receipt_ns = 0;
-    std::uint64_t states = 0, event_samples = 0, joints = 0, sensed_total = 0;
+    std::uint64_t states = 0, event_samples = 0, sensed_total = 0;
   };
   struct Service {
     std::unique_ptr<msg::ServiceStatus> status;
@@ -78,6 +76,7 @@ class DashboardStore {
   };
 
   Slot* slot(const std::string& id, std::int64_t now_ns);  // caller holds mutex_
+  static void add_angles(Slot& sl, const msg::GaitState& s);  // caller holds mutex_
   void expire(std::int64_t now_ns);                       // caller holds mutex_
   nlohmann::json panel(const std::string& id, const Slot& copy, std::int64_t now_ns) const;
 

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   def.description =
       "Serves a read-only live view of every subject over HTTP: a page (Chart.js from Debian's libjs-chart.js), "
       "/api/subjects, /api/subject/<id>, /api/services (JSON) and /events (server-sent events). Reads "
-      "gaitcast/gait_state, gait_events, joint_state, sensed_events and service_status; predicted angles come "
+      "gaitcast/gait_state, gait_events, sensed_events and service_status; measured and predicted angles come "
       "from each GaitState and the model file (--model), as the prediction service computes them. "
       "--token T (or $GAITCAST_DASHBOARD_TOKEN, or dashboard.token_file): requests without it get 401.";
   def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::dashboard::add_keys(s, config); };

@@ -28,11 +28,14 @@ prints one markdown table per experiment:
 import argparse
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 from gaitcast_loopback import loopback_env, make_model  # noqa: E402
@@ -46,9 +49,58 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime + stime
 
 
-def run_case(args, model, work, domain, subjects, rate, transports, workers, extra=0, extra_s=0.0):
+class EventsClient(threading.Thread):
+    """One /events reader, as a browser tab is: counts the frames it receives (in the measured
+    window only) and keeps the last one, to check the rate and that every subject is in it."""
+
+    def __init__(self, url):
+        super().__init__(daemon=True)
+        self.url, self.frames, self.last, self.counting, self.error = url, 0, None, False, None
+
+    def run(self):
+        try:
+            with urllib.request.urlopen(self.url, timeout=10) as stream:
+                for line in stream:
+                    if line.startswith(b"data: "):
+                        self.last = line
+                        self.frames += self.counting
+        except Exception as e:  # reported in the row; the services' numbers stay valid
+            self.error = str(e)
+
+
+def start_dashboard(args, b, model, common, log_path):
+    """gaitcast-dashboard on any free port, at --dashboard-nice or SCHED_IDLE, and one /events
+    client; returns (process, client, log) once it serves."""
+    log = open(log_path, "w")
+    # log level info: its "serving http://127.0.0.1:PORT/" line says the port it got.
+    prio = ["chrt", "--idle", "0"] if args.dashboard_idle else ["nice", "-n", str(args.dashboard_nice)]
+    cmd = (prio + [f"{b}/gaitcast-dashboard", "--model", model, "--port", "0"]
+           + common[:common.index("--log-level")] + ["--log-level", "info"])
+    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=loopback_env())
+    deadline = time.monotonic() + 20
+    port = None
+    while port is None and time.monotonic() < deadline and proc.poll() is None:
+        m = re.search(r"serving http://127\.0\.0\.1:(\d+)/", open(log_path).read())
+        port = m and int(m.group(1))
+        time.sleep(0.05)
+    if port is None:
+        proc.kill()
+        raise RuntimeError(f"gaitcast-dashboard did not start (log {log_path})")
+    client = EventsClient(f"http://127.0.0.1:{port}/events")
+    client.start()
+    return proc, client, log
+
+
+def dashboard_result(client, window_s, subjects):
+    last = json.loads(client.last[6:]) if client.last else {}
+    return {"frames_hz": round(client.frames / window_s, 2), "subjects_in_last_frame": len(last.get("subjects", [])),
+            "subjects_expected": subjects, "error": client.error}
+
+
+def run_case(args, model, work, domain, subjects, rate, transports, workers, extra=0, extra_s=0.0, dashboard=False):
     """`extra` more subjects (a second bridge, prefix x) for the first warmup + extra_s seconds;
-    then the window starts 2 s after they stopped (recovery from an overload)."""
+    then the window starts 2 s after they stopped (recovery from an overload). `dashboard`: a
+    gaitcast-dashboard with one /events client beside the services for the whole case."""
     b = args.build + "/bin"
     common = ["--domain", str(domain), "--set", f"dds.transports={transports}", "--log-level", "warn"]
     logs = {}
@@ -64,6 +116,9 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers, ext
         start("prediction", [f"{b}/gaitcast-prediction", "--model", model] + common)
         start("estimator", [f"{b}/gaitcast-estimator", "--model", model, "--workers", str(workers)] + common
               + [a for kv in args.estimator_set for a in ("--set", kv)])
+        if dashboard:
+            procs["dashboard"], sse, logs["dashboard"] = start_dashboard(
+                args, b, model, common, os.path.join(work, f"dashboard-{domain}.log"))
         time.sleep(1.0)
         warmup = args.warmup + 0.5 + (extra_s + 120.0 if extra else 0.0)  # with extra: --start-file starts it
         total = warmup + args.duration + 0.5 + (extra_s + 60.0 if extra else 0.0)  # with extra: stopped by us
@@ -92,16 +147,21 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers, ext
             time.sleep(warmup)
         procs["probe"] = probe
         cpu0 = {n: cpu_seconds(p.pid) for n, p in procs.items() if p.poll() is None}
+        if dashboard:
+            sse.counting = True
         t0 = time.monotonic()
         time.sleep(max(args.duration - 0.3, 0.1))  # CPU read while the probe still measures
         elapsed = time.monotonic() - t0
+        if dashboard:
+            sse.counting = False
         cpu = {n: (cpu_seconds(p.pid) - cpu0[n]) / elapsed for n, p in procs.items() if n in cpu0 and p.poll() is None}
         del procs["probe"]
         out, _ = probe.communicate(timeout=30)
         exits = {}
         if not extra:
             procs["bridge"].wait(timeout=total + 30)
-        for n in ("estimator", "prediction", "bridge") + (("bridge-extra",) if extra else ()):
+        for n in ("estimator", "prediction", "bridge") + (("bridge-extra",) if extra else ()) + (
+                ("dashboard",) if dashboard else ()):
             procs[n].terminate()
             try:
                 exits[n] = procs[n].wait(timeout=20)
@@ -118,6 +178,8 @@ def run_case(args, model, work, domain, subjects, rate, transports, workers, ext
     result = json.loads(out)
     result["cpu"] = cpu
     result["exits"] = exits
+    if dashboard:
+        result["dashboard"] = dashboard_result(sse, elapsed, subjects)
     bad = {n: c for n, c in exits.items() if c != 0}
     if bad:
         print(f"<!-- domain {domain}: unclean exits {bad}, logs in {work} -->", flush=True)
@@ -174,6 +236,45 @@ def latency_row(rate, transports, r):
             "state_p99_ms": round(r["state_p99_us"] / 1000, 3), "missed_steps": r["missed_steps"]}
 
 
+def median(xs):
+    xs = sorted(xs)
+    return (xs[(len(xs) - 1) // 2] + xs[len(xs) // 2]) / 2 if xs else float("nan")
+
+
+def dashboard_cost(args, model, work, domain, transports, rows, save):
+    """The dashboard's cost on the services: pairs of cases (without, with), alternating so that
+    a change of the host's other load falls on both; medians over the repeats."""
+    n = args.dashboard_cost
+    prio = "SCHED_IDLE" if args.dashboard_idle else f"nice {args.dashboard_nice}"
+    print(f"## Dashboard cost, {n} subjects at 100 Hz ({transports}; dashboard at {prio}, "
+          f"one /events client; {args.repeats} alternating pairs)\n")
+    print("| case | dashboard | e2e p50 ms | e2e p99 ms | missed | CPU estimator | CPU prediction | CPU dashboard "
+          "| frames Hz | subjects in frame |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for i in range(args.repeats):
+        for with_dash in (False, True):
+            r = run_case(args, model, work, domain, n, 100, transports, args.workers, dashboard=with_dash)
+            domain += 1
+            row = capacity_row(n, transports, args.workers, r, args.duration)
+            row.update({"repeat": i, "dashboard": r.get("dashboard"), "with_dashboard": with_dash})
+            rows["dashboard_cost"].append(row)
+            save()
+            d, cpu = r.get("dashboard") or {}, r["cpu"]
+            print(f"| {i + 1} | {'yes' if with_dash else 'no'} | {row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | "
+                  f"{r['missed_steps']} | {cpu.get('estimator', 0):.0%} | {cpu.get('prediction', 0):.0%} | "
+                  f"{cpu.get('dashboard', 0):.0%} | {d.get('frames_hz', '-')} | {d.get('subjects_in_last_frame', '-')} |"
+                  if with_dash else
+                  f"| {i + 1} | no | {row['e2e_p50_ms']:.2f} | {row['e2e_p99_ms']:.2f} | {r['missed_steps']} | "
+                  f"{cpu.get('estimator', 0):.0%} | {cpu.get('prediction', 0):.0%} | - | - | - |", flush=True)
+    med = {w: {k: median([r[k] for r in rows["dashboard_cost"] if r["with_dashboard"] == w])
+               for k in ("e2e_p50_ms", "e2e_p99_ms")} for w in (False, True)}
+    change = 100.0 * (med[True]["e2e_p99_ms"] / med[False]["e2e_p99_ms"] - 1.0)
+    rows["dashboard_cost_summary"] = {"median_without": med[False], "median_with": med[True], "p99_change_pct": round(change, 1)}
+    save()
+    print(f"\nmedians: without {med[False]['e2e_p50_ms']:.2f} / {med[False]['e2e_p99_ms']:.2f} ms, with "
+          f"{med[True]['e2e_p50_ms']:.2f} / {med[True]['e2e_p99_ms']:.2f} ms (p50 / p99): p99 {change:+.1f} %\n", flush=True)
+
+
 def fmt_us(x):
     return f"{x / 1000:.2f}"
 
@@ -205,10 +306,18 @@ def main():
                    help="the probe reads GaitEvents, not GaitState: a step counts as estimated when its GaitEvents "
                         "arrive, late when the prediction service published them > 10 ms after the JointState "
                         "(above ~3000 states/s the probe's GaitState reader itself fell behind)")
+    p.add_argument("--dashboard-cost", type=int, default=0, metavar="SUBJECTS",
+                   help="SUBJECTS at 100 Hz without and with gaitcast-dashboard (one /events client), alternating "
+                        "--repeats times in this run: each case's latency and the medians side by side")
+    p.add_argument("--repeats", type=int, default=3, help="pairs of cases of --dashboard-cost")
+    p.add_argument("--dashboard-nice", type=int, default=10, help="nice of the dashboard")
+    p.add_argument("--dashboard-idle", action="store_true",
+                   help="run the dashboard under SCHED_IDLE (chrt --idle 0) instead of nice")
     args = p.parse_args()
     rows = {"command": " ".join(sys.argv), "cores": os.cpu_count(), "load": os.getloadavg()[0],
             "estimator_set": args.estimator_set,
-            "events_only": args.events_only, "latency": [], "capacity": [], "recovery": []}
+            "events_only": args.events_only, "latency": [], "capacity": [], "recovery": [],
+            "dashboard_cost": []}
 
     def save():
         if args.json:
@@ -254,6 +363,9 @@ def main():
                       f"{cpu.get('estimator', 0):.0%} | {cpu.get('prediction', 0):.0%} | {cpu.get('bridge', 0):.0%} |",
                       flush=True)
             print()
+        if args.dashboard_cost:
+            dashboard_cost(args, model, work, domain, transports, rows, save)
+            domain += 2 * args.repeats
         if args.recovery:
             total, remaining = (int(x) for x in args.recovery.split(","))
             print(f"## Recovery: {total} subjects for {args.overload_s:.0f} s, then {remaining}; measured from 2 s "

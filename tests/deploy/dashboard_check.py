@@ -45,7 +45,7 @@ check(status == 200 and b"Chart.js v" in body[:200], "/chart.js: Debian's Chart.
 def fresh(panel):
     st = panel.get("state") or {}
     ages = panel["age_s"]  # -1 = none received yet
-    return (st.get("locked") and all(0 <= ages[k] < 0.5 for k in ("gait_state", "gait_events", "joint_state"))
+    return (st.get("locked") and all(0 <= ages[k] < 0.5 for k in ("gait_state", "gait_events"))
             and panel.get("events_locked")
             and panel["predicted"] is not None and len(panel["measured"]["t_s"]) >= 40
             # the measured series must already span what the checks below expect (> 0.8 s):

@@ -10,10 +10,11 @@
 #   2. systemd-analyze verify of the installed units at their real paths (ExecStart must exist)
 #   3. without the model the three units that need it are skipped (ConditionPathExists)
 #   4. the model copied to /var/lib/gaitcast: every unit gaitcast.target wants is started from
-#      its ExecStart/EnvironmentFile as user gaitcast (run_units.py); the installed example
+#      its ExecStart/EnvironmentFile as user gaitcast (run_units.py; the controller runs as root,
+#      another user than the services', as an operator's would); the installed example
 #      controller (Python, with /etc/gaitcast/gaitcast.env) gets >= 20 events and a horizon
-#      reply for the synthetic subject synth01; the dashboard answers 401 without the token and
-#      lists synth01 with it; every service stops cleanly on SIGTERM
+#      reply for the synthetic subject synth01; the dashboard runs at Nice=10, answers
+#      401 without the token and lists synth01 with it; every service stops cleanly on SIGTERM
 #   5. dpkg -r keeps the conffiles and masks the units; dpkg -P removes /etc/gaitcast and the links
 # Exit 77 (skipped) when not root or without dpkg-deb / systemd-analyze.
 #
@@ -97,6 +98,8 @@ for s in "${services[@]}"; do
   pid="$(awk -v s="$s" '$1 == s {print $2}' "$logs/ready")"
   [ "$(stat -c %U "/proc/$pid")" = gaitcast ] || fail "$s does not run as user gaitcast"
 done
+dash_pid="$(awk '$1 == "gaitcast-dashboard.service" {print $2}' "$logs/ready")"
+[ "$(ps -o ni= -p "$dash_pid" | tr -d ' ')" = 10 ] || fail "the dashboard does not run at its unit's Nice=10"
 # A user of this host: the package's environment file and its example controller, with a
 # Debian PATH (its "#!/usr/bin/env python3" is Debian's python3, whatever this shell's is).
 (set -a && . /etc/gaitcast/gaitcast.env && set +a && export PATH=/usr/sbin:/usr/bin:/sbin:/bin &&

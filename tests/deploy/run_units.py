@@ -12,7 +12,7 @@
 Taken from each unit file (/etc/systemd/system, then /usr/lib/systemd/system): EnvironmentFile
 (a leading "-": optional), Environment, UnsetEnvironment, ConditionPathExists, ExecStartPre (a
 leading "-": failure ignored), ExecStart with ${VAR} (one word) and $VAR (split on blanks),
-User/Group (setpriv), Nice, KillSignal, TimeoutStopSec. The sandboxing options are not applied
+User/Group (setpriv), Nice, CPUSchedulingPolicy (other, batch, idle), KillSignal, TimeoutStopSec. The sandboxing options are not applied
 here: systemd-analyze verify checks them.
 """
 import os
@@ -116,15 +116,30 @@ def as_user(u, argv):
     return ["setpriv", "--reuid", u["User"], "--regid", u.get("Group", u["User"]), "--init-groups"] + argv
 
 
+POLICIES = {"other": os.SCHED_OTHER, "batch": os.SCHED_BATCH, "idle": os.SCHED_IDLE}
+
+
+def priority(u):
+    """A preexec function applying the unit's Nice= and CPUSchedulingPolicy=."""
+    nice = int(u.get("Nice", "0"))
+    policy = u.get("CPUSchedulingPolicy", "other")
+    if policy not in POLICIES:
+        raise RuntimeError(f"{u['_path']}: CPUSchedulingPolicy={policy} is not emulated here")
+
+    def apply():
+        os.nice(nice)
+        os.sched_setscheduler(0, POLICIES[policy], os.sched_param(0))
+    return apply
+
+
 def start(name, u, log_dir):
     env = unit_env(u)
-    nice = int(u.get("Nice", "0"))
+    prio = priority(u)
     log = open(os.path.join(log_dir, name + ".log"), "w")
     for pre in u.get("ExecStartPre", []):
         ignore = pre.startswith("-")
         argv = command_line(pre[1:] if ignore else pre, env)
-        rc = subprocess.call(as_user(u, argv), env=env, stdout=log, stderr=subprocess.STDOUT,
-                             preexec_fn=lambda: os.nice(nice))
+        rc = subprocess.call(as_user(u, argv), env=env, stdout=log, stderr=subprocess.STDOUT, preexec_fn=prio)
         if rc != 0 and not ignore:
             raise RuntimeError(f"{name}: ExecStartPre {argv} exited {rc}")
     argv = command_line(u["ExecStart"], env)
@@ -132,8 +147,7 @@ def start(name, u, log_dir):
         raise RuntimeError(f"{name}: ExecStart {argv[0]} is not an executable (systemd: status 203/EXEC)")
     log.write("ExecStart: " + " ".join(argv) + "\n")
     log.flush()
-    return subprocess.Popen(as_user(u, argv), env=env, stdout=log, stderr=subprocess.STDOUT,
-                            preexec_fn=lambda: os.nice(nice))
+    return subprocess.Popen(as_user(u, argv), env=env, stdout=log, stderr=subprocess.STDOUT, preexec_fn=prio)
 
 
 def main():

@@ -41,16 +41,26 @@ msg::GaitState state(const svc::LoadedModel& m, const std::string& id, std::int6
   return out;
 }
 
-msg::JointState joint(const std::string& id, std::int64_t stamp_ns, double angle_rad) {
-  msg::JointState j;
-  j.subject_id(id);
-  j.stamp_ns(stamp_ns);
-  for (int c = 0; c < 6; ++c) {
-    j.angle_rad()[c] = angle_rad;
-    j.angle_valid()[c] = true;
-    j.velocity_valid()[c] = true;
-  }
-  return j;
+/// A state whose carried angles (the JointState the estimator used, G53) are all angle_rad.
+msg::GaitState state_with_angles(const svc::LoadedModel& m, const std::string& id, std::int64_t stamp_ns,
+                                 double angle_rad, bool bridging = false) {
+  msg::GaitState s = state(m, id, stamp_ns);
+  for (int c = 0; c < 6; ++c) s.angle_rad()[c] = angle_rad;
+  s.bridging_gap(bridging);
+  return s;
+}
+
+TEST(DashboardStore, AnglesOfBridgedStatesAreNotDrawnAsMeasured) {
+  const svc::LoadedModel m = loaded();
+  DashboardStore store(m, {}, {});
+  const std::int64_t t0 = 100 * kS, now = 200 * kS;
+  for (int k = 0; k < 50; ++k) store.add(state_with_angles(m, "a", t0 + k * 10'000'000, 0.2, k >= 25), now);
+  const nlohmann::json p = store.subject("a", now);
+  ASSERT_FALSE(p.is_null());
+  // Only the 25 measured ones (0 .. 240 ms), at 50 Hz: 13 points, none from the bridged half.
+  const auto& mt = p["measured"]["t_s"];
+  ASSERT_EQ(mt.size(), 13u);
+  EXPECT_NEAR(mt.back().get<double>(), -0.25, 1e-9);  // relative to the newest state (490 ms)
 }
 
 TEST(DashboardStore, UnknownSubjectIsNull) {
@@ -63,12 +73,12 @@ TEST(DashboardStore, PanelHasPredictionAndTheLastSecondOfMeasuredAngles) {
   const svc::LoadedModel m = loaded();
   DashboardStore store(m, {}, {});
   const std::int64_t t0 = 100 * kS, now = 200 * kS;
-  for (int k = 0; k <= 150; ++k) {
-    store.add(joint("a", t0 + k * 10'000'000, 0.01 * k), now);
-    if (k == 120) store.add(joint("a", t0 + 119 * 10'000'000, 9.0), now);  // late duplicate: not drawn
+  for (int k = 0; k < 150; ++k) {
+    store.add(state_with_angles(m, "a", t0 + k * 10'000'000, 0.01 * k), now);
+    if (k == 120) store.add(state_with_angles(m, "a", t0 + 119 * 10'000'000, 9.0), now);  // late duplicate: not drawn
   }
   const std::int64_t stamp = t0 + 150 * 10'000'000;
-  store.add(state(m, "a", stamp), now);
+  store.add(state(m, "a", stamp), now);  // angles 0.1 .. 0.6 rad (< 100 deg)
   const nlohmann::json p = store.subject("a", now + kS / 10);
   ASSERT_FALSE(p.is_null());
   EXPECT_TRUE(p["state"]["locked"].get<bool>());
