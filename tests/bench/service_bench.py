@@ -87,7 +87,8 @@ def start_dashboard(args, b, model, common, log_path):
         proc.kill()
         raise RuntimeError(f"gaitcast-dashboard did not start (log {log_path})")
     client = EventsClient(f"http://127.0.0.1:{port}/events")
-    client.start()
+    if not args.dashboard_no_client:  # without a client it builds no frames: only its readers cost
+        client.start()
     return proc, client, log
 
 
@@ -246,8 +247,9 @@ def dashboard_cost(args, model, work, domain, transports, rows, save):
     a change of the host's other load falls on both; medians over the repeats."""
     n = args.dashboard_cost
     prio = "SCHED_IDLE" if args.dashboard_idle else f"nice {args.dashboard_nice}"
+    clients = "no /events client" if args.dashboard_no_client else "one /events client"
     print(f"## Dashboard cost, {n} subjects at 100 Hz ({transports}; dashboard at {prio}, "
-          f"one /events client; {args.repeats} alternating pairs)\n")
+          f"{clients}; {args.repeats} alternating pairs)\n")
     print("| case | dashboard | e2e p50 ms | e2e p99 ms | missed | CPU estimator | CPU prediction | CPU dashboard "
           "| frames Hz | subjects in frame |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -311,6 +313,8 @@ def main():
                         "--repeats times in this run: each case's latency and the medians side by side")
     p.add_argument("--repeats", type=int, default=3, help="pairs of cases of --dashboard-cost")
     p.add_argument("--dashboard-nice", type=int, default=10, help="nice of the dashboard")
+    p.add_argument("--dashboard-no-client", action="store_true",
+                   help="no /events client: the dashboard only reads DDS (no frames built)")
     p.add_argument("--dashboard-idle", action="store_true",
                    help="run the dashboard under SCHED_IDLE (chrt --idle 0) instead of nice")
     args = p.parse_args()
