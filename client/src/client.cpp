@@ -52,6 +52,11 @@ Options Options::from_environment(const std::string& subject) {
   }
   if (const char* p = std::getenv("GAITCAST_DDS_PROFILE")) o.profile = p;
   if (const char* t = std::getenv("GAITCAST_DDS_TRANSPORTS")) o.shared_memory = std::string(t) == "udp+shm";
+  try {
+    o.exclusive_ownership = dds::ownership_from_environment() == dds::Ownership::kExclusive;
+  } catch (const dds::DdsError& e) {
+    throw ClientError(e.what());
+  }
   return o;
 }
 
@@ -116,6 +121,7 @@ struct Client::Impl {
       pc.profile = o.profile;
       pc.name = "gaitcast-client";
       pc.loopback_transports = o.shared_memory ? dds::LoopbackTransports::kUdpAndShm : dds::LoopbackTransports::kUdp;
+      pc.ownership = o.exclusive_ownership ? dds::Ownership::kExclusive : dds::Ownership::kShared;
       participant = dds::Participant::create(pc);
       const std::vector<std::string> subject_param{"'" + o.subject + "'"};
       events_topic.emplace(participant, dds::kGaitEventsTopic);

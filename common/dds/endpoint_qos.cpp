@@ -124,6 +124,30 @@ fdds::DataReaderQos code_reader_qos(StreamKind kind) {
   return qos;
 }
 
+bool ownership_applies(StreamKind kind) {
+  return kind == StreamKind::kEstimate || kind == StreamKind::kReply;
+}
+
+void apply_ownership(Ownership ownership, std::int32_t strength, StreamKind kind, fdds::DataWriterQos& qos) {
+  if (ownership != Ownership::kExclusive || !ownership_applies(kind)) return;
+  qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+  qos.ownership_strength().value = static_cast<std::uint32_t>(strength);
+}
+
+void apply_ownership(Ownership ownership, StreamKind kind, fdds::DataReaderQos& qos) {
+  if (ownership != Ownership::kExclusive || !ownership_applies(kind)) return;
+  qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+}
+
+void apply_failover_lease(Ownership ownership, fdds::DomainParticipantQos& qos) {
+  if (ownership != Ownership::kExclusive) return;
+  // G32: Fast DDS 2.9 releases a writer's ownership when its participant is dropped (lease
+  // expired, then unmatched); writer liveliness QoS did not release it after kill -9.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = Duration_t(kFailoverLeaseSeconds);
+  discovery.leaseDuration_announcementperiod = Duration_t(kFailoverAnnounceSeconds);
+}
+
 fdds::DataWriterQos resolve_writer_qos(const Participant& participant, StreamKind kind,
                                        const std::string& profile, QosSource* source) {
   const std::string name = profile.empty() ? writer_profile_name(kind) : profile;

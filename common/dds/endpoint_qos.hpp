@@ -7,8 +7,10 @@
 /// here is used, which mirrors deploy/profiles/local.xml (a test keeps the two equal).
 /// The reasons for each choice are in local.xml and docs/topics.md.
 
+#include <cstdint>
 #include <string>
 
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -16,6 +18,7 @@ namespace gaitcast::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 class Participant;
+enum class Ownership;
 
 enum class StreamKind {
   kSensor,    ///< joint_state: best effort, keep last; a late sample is worthless
@@ -48,5 +51,18 @@ fdds::DataWriterQos resolve_writer_qos(const Participant& participant, StreamKin
                                        const std::string& profile, QosSource* source = nullptr);
 fdds::DataReaderQos resolve_reader_qos(const Participant& participant, StreamKind kind,
                                        const std::string& profile, QosSource* source = nullptr);
+
+/// True for the kinds whose ownership follows ParticipantConfig::ownership (estimate, reply).
+bool ownership_applies(StreamKind kind);
+/// With Ownership::kExclusive, `qos` of an estimate or reply writer becomes EXCLUSIVE with
+/// `strength`, and readers of those kinds ask EXCLUSIVE (docs/method.md G32).
+void apply_ownership(Ownership ownership, std::int32_t strength, StreamKind kind, fdds::DataWriterQos& qos);
+void apply_ownership(Ownership ownership, StreamKind kind, fdds::DataReaderQos& qos);
+/// G32: with Ownership::kExclusive the participant announces itself every
+/// kFailoverAnnounceSeconds and is dropped by its peers kFailoverLeaseSeconds after its last
+/// message, which hands a killed owner's subjects to the next strongest writer.
+void apply_failover_lease(Ownership ownership, fdds::DomainParticipantQos& qos);
+inline constexpr double kFailoverLeaseSeconds = 0.2;
+inline constexpr double kFailoverAnnounceSeconds = 0.05;
 
 }  // namespace gaitcast::dds

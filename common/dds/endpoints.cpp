@@ -20,7 +20,8 @@ namespace detail {
 fdds::DataWriter* create_writer(Participant& participant, fdds::Topic& topic, StreamKind kind,
                                 const std::string& profile, fdds::DataWriterListener* listener,
                                 QosSource* source) {
-  const fdds::DataWriterQos qos = resolve_writer_qos(participant, kind, profile, source);
+  fdds::DataWriterQos qos = resolve_writer_qos(participant, kind, profile, source);
+  apply_ownership(participant.config().ownership, participant.config().ownership_strength, kind, qos);
   fdds::DataWriter* writer =
       participant.publisher().create_datawriter(&topic, qos, listener, fdds::StatusMask::all());
   if (writer == nullptr) {
@@ -51,7 +52,8 @@ bool write_sample(fdds::DataWriter& writer, void* data,
 fdds::DataReader* create_reader(Participant& participant, fdds::TopicDescription& topic,
                                 StreamKind kind, const std::string& profile,
                                 fdds::DataReaderListener* listener, QosSource* source) {
-  const fdds::DataReaderQos qos = resolve_reader_qos(participant, kind, profile, source);
+  fdds::DataReaderQos qos = resolve_reader_qos(participant, kind, profile, source);
+  apply_ownership(participant.config().ownership, kind, qos);
   fdds::DataReader* reader =
       participant.subscriber().create_datareader(&topic, qos, listener, fdds::StatusMask::all());
   if (reader == nullptr) {

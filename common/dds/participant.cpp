@@ -1,5 +1,7 @@
 #include "dds/participant.hpp"
 
+#include "dds/endpoint_qos.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -101,6 +103,13 @@ std::vector<std::string> non_loopback_reasons(const fdds::DomainParticipantQos& 
   return reasons;
 }
 
+Ownership ownership_from_environment() {
+  const char* env = std::getenv("GAITCAST_DDS_OWNERSHIP");
+  if (env == nullptr || *env == '\0' || std::string(env) == "shared") return Ownership::kShared;
+  if (std::string(env) == "exclusive") return Ownership::kExclusive;
+  throw DdsError(std::string("GAITCAST_DDS_OWNERSHIP must be shared or exclusive, not '") + env + "'");
+}
+
 std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config) {
   return std::shared_ptr<Participant>(new Participant(config));
 }
@@ -133,6 +142,7 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
     }
     qos_.name(config_.name);
   }
+  apply_failover_lease(config_.ownership, qos_);
   // Informational: a networked profile is a deliberate choice, but it should be visible in
   // the log. (With the loopback QoS only ROS_DISCOVERY_SERVER can show up here; the
   // whitelisted sockets still cannot send off the host, but discovery then goes to that

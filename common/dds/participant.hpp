@@ -42,6 +42,14 @@ enum class LoopbackTransports {
   kUdp,
 };
 
+/// Ownership of the estimate- and reply-kind topics (gait_state, gait_events, horizon/reply).
+/// OWNERSHIP is request/offered with an exact match: a SHARED reader never matches an EXCLUSIVE
+/// writer, so every process of one deployment must use the same choice (docs/topics.md).
+enum class Ownership {
+  kShared,     ///< every writer's samples are delivered (the default; what outside apps get)
+  kExclusive,  ///< per subject only the strongest live writer's (fail-over, docs/method.md G32)
+};
+
 struct ParticipantConfig {
   /// DDS domain id, 0..232 (the UDP port formula limits it). Tests use their own ids.
   std::uint32_t domain_id = 0;
@@ -60,7 +68,18 @@ struct ParticipantConfig {
   /// Fast DDS endpoints that announce it, and Fast DDS matches by type name without it
   /// (content filters still work: they use the locally registered TypeObject).
   bool send_type_information = false;
+  /// kExclusive: estimate and reply writers and readers of this participant ask EXCLUSIVE
+  /// ownership, writers with `ownership_strength`, and the participant gets the G32 lease.
+  Ownership ownership = Ownership::kShared;
+  /// OwnershipStrength of this participant's estimate and reply writers (kExclusive only):
+  /// the primary gets the higher value, its standby a lower one.
+  std::int32_t ownership_strength = 0;
 };
+
+/// Ownership named by $GAITCAST_DDS_OWNERSHIP ("exclusive" or "shared"; unset or empty:
+/// shared), for tools and clients without a configuration of their own. Throws DdsError on
+/// any other value.
+Ownership ownership_from_environment();
 
 /// The loopback-only participant QoS: builtin transports off, UDPv4 restricted to 127.0.0.1
 /// (its SPDP multicast group is then joined, sent and received on lo only) and, with

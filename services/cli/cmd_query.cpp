@@ -118,6 +118,7 @@ Command add_query(CLI::App& app) {
       pc.profile = o->profile;
       pc.name = "gaitcast-query";
       pc.loopback_transports = o->transports == "udp+shm" ? dds::LoopbackTransports::kUdpAndShm : dds::LoopbackTransports::kUdp;
+      pc.ownership = dds::ownership_from_environment();  // must match the services' dds.ownership
       auto participant = dds::Participant::create(pc);
       dds::Topic<msg::HorizonRequestPubSubType> rq_topic(participant, dds::kHorizonRequestTopic);
       dds::Topic<msg::HorizonReplyPubSubType> rp_topic(participant, dds::kHorizonReplyTopic);

@@ -34,6 +34,11 @@ void add_common_keys(ConfigSchema& s, CommonConfig& c) {
                "env GAITCAST_DDS_TRANSPORTS)");
   s.add_bool("dds.shm_cleanup", &c.shm_cleanup,
              "Remove /dev/shm files left by killed Fast DDS processes at start");
+  StringRule ownership;
+  ownership.choices = {"shared", "exclusive"};
+  s.add_string("dds.ownership", &c.ownership, ownership,
+               "Ownership of gait_state, gait_events and horizon replies: exclusive for a primary and a "
+               "standby (G32); all gaitcast processes must agree (env GAITCAST_DDS_OWNERSHIP)");
   s.add_double("status.period_s", &c.status_period_s, 0.1, 60.0, "s",
                "Period of the ServiceStatus samples");
   s.add_double("service.stall_timeout_s", &c.stall_timeout_s, 0.5, 3600.0, "s",
@@ -47,6 +52,7 @@ void apply_common_environment(ConfigSchema& s) {
       {"GAITCAST_DDS_DOMAIN", "dds.domain_id"},
       {"GAITCAST_DDS_PROFILE", "dds.participant_profile"},
       {"GAITCAST_DDS_TRANSPORTS", "dds.transports"},
+      {"GAITCAST_DDS_OWNERSHIP", "dds.ownership"},
   };
   for (const auto& [var, key] : vars) {
     const char* value = std::getenv(var);
@@ -64,6 +70,8 @@ dds::ParticipantConfig participant_config(const CommonConfig& c, const std::stri
   p.name = name + "/" + c.instance;
   p.loopback_transports =
       c.transports == "udp+shm" ? dds::LoopbackTransports::kUdpAndShm : dds::LoopbackTransports::kUdp;
+  p.ownership = c.ownership == "exclusive" ? dds::Ownership::kExclusive : dds::Ownership::kShared;
+  p.ownership_strength = c.ownership_strength;
   return p;
 }
 

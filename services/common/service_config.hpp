@@ -35,6 +35,13 @@ struct CommonConfig {
   double stall_timeout_s = 5.0;
   /// A shutdown taking longer than this is cut short (exit code 71). Default 10 s.
   double shutdown_timeout_s = 10.0;
+  /// Ownership of gait_state, gait_events and horizon/reply: "shared" or "exclusive" (fail-over
+  /// of a primary and a standby, docs/method.md G32; env GAITCAST_DDS_OWNERSHIP). Every gaitcast
+  /// process of a deployment must use the same. Default shared.
+  std::string ownership = "shared";
+  /// This instance's OwnershipStrength with "exclusive" (the key is the service's own, e.g.
+  /// estimator.ownership_strength): the primary the higher. Default 0.
+  int ownership_strength = 0;
 };
 
 /// Adds the keys service.instance, log.level, log.warn_interval_s, dds.domain_id,

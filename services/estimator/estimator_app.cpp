@@ -33,6 +33,9 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   shared_.frozen_after_ns = static_cast<std::int64_t>(config_.frozen_after_s * 1e9);
   shared_.inbox_depth = static_cast<std::size_t>(config_.inbox_depth);
   shared_.event_inbox_depth = static_cast<std::size_t>(config_.event_inbox_depth);
+  if (config_.common.ownership == "exclusive") {
+    shared_.takeover_hold_ns = static_cast<std::int64_t>(config_.takeover_hold_s * 1e9);
+  }
   shared_.event_clock_window_ns = static_cast<std::int64_t>(config_.event_clock_window_s * 1e9);
   ctx_.log->info("model {} ({}): m = {}, K = {}", config_.model, model_.id, model_.model->modes(),
                  model_.model->harmonics());
@@ -80,6 +83,10 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   }
   ctx_.log->info("sensed events on '{}' ({}); outside {} s of a subject's joint stamps: clock mismatch",
                  dds::kSensedEventTopic, event_reader_->qos_source(), config_.event_clock_window_s);
+  if (config_.common.ownership == "exclusive") {
+    ctx_.log->info("exclusive ownership (G32): strength {}, a subject published once locked for {} s",
+                   config_.common.ownership_strength, config_.takeover_hold_s);
+  }
   ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject, {}; shard: {}; domain {}", workers,
                  config_.max_subjects, config_.rate_hz,
                  config_.max_steps_per_s > 0 ? "at most " + std::to_string(config_.max_steps_per_s) + " steps/s"
@@ -248,6 +255,9 @@ void EstimatorApp::publish_status() {
   // Legs swapped (or a lock on the wrong leg): see SubjectSlot::check_half_cycle_jump.
   if (const auto jumps = shared_.half_cycle_jumps.load()) {
     r.detail += ", " + std::to_string(jumps) + " half-cycle phase jumps (legs swapped?)";
+  }
+  if (const auto withheld = shared_.withheld.load()) {
+    r.detail += ", " + std::to_string(withheld) + " states withheld before takeover (G32)";
   }
   if (const auto used = shared_.events_used.load()) r.detail += ", " + std::to_string(used) + " sensed events used";
   if (r.latency.p99_ns > shared_.period_ns) r.detail += "; p99 step latency above the period";

@@ -22,6 +22,11 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
                "Mask a channel whose angle stays bit-identical this long while others move (stuck encoder); 0 = off");
   s.add_double("estimator.gap_after_s", &c.gap_after_s, 0.001, 1.0, "s",
                "A subject silent this long gets predicted states (bridging_gap) every period");
+  s.add_int("estimator.ownership_strength", &c.common.ownership_strength, 0, 2147483647, "",
+            "With dds.ownership = exclusive: this instance's strength; the primary the higher, its standby lower (G32)");
+  s.add_double("estimator.takeover_hold_s", &c.takeover_hold_s, 0.0, 60.0, "s",
+               "With dds.ownership = exclusive: publish a subject only once locked this long (G32), so a returning "
+               "primary does not displace the standby's stream with an unconverged estimate");
   s.add_double("estimator.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s", "Forget a subject after this long without samples");
   svc::StringRule id;
   id.max_length = dds::kMaxIdLength;

@@ -33,6 +33,9 @@ struct EstimatorServiceConfig {
   /// tolerates. 0.001..1.
   double gap_after_s = 0.025;
   double subject_timeout_s = 60.0;  ///< forget a subject silent this long, s
+  /// G32, with dds.ownership = exclusive only: a subject's states are withheld until it has
+  /// been locked this long, s. 0..60.
+  double takeover_hold_s = 1.0;
   std::vector<std::string> shard_subjects;  ///< serve only these ids (content filter); empty = all
   std::string shard_pattern;     ///< or ids matching this SQL LIKE pattern ('%' any, '_' one char)
   /// Sensed gait events further than this from the subject's newest JointState stamp are

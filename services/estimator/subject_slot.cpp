@@ -339,6 +339,20 @@ void SubjectSlot::predict_bridge(std::int64_t stamp_ns) {
   for (int c = 0; c < kChannels; ++c) bridged_angle_(c) = horizon_.channel[static_cast<std::size_t>(c)].angle.value;
 }
 
+// G32: while another instance may own the subject's stream, an estimate that has not been
+// locked for takeover_hold_ns would take the stream over (higher strength) with a phase the
+// MHE has not converged on yet. After the hold everything is published, locked or not.
+bool SubjectSlot::withhold_before_takeover(std::int64_t stamp_ns) {
+  if (taken_over_ || shared_.takeover_hold_ns <= 0) return false;
+  if (!out_.locked() || out_.bridging_gap()) {
+    locked_since_ns_ = INT64_MIN;
+    return true;
+  }
+  if (locked_since_ns_ == INT64_MIN) locked_since_ns_ = stamp_ns;
+  taken_over_ = stamp_ns - locked_since_ns_ >= shared_.takeover_hold_ns;
+  return !taken_over_;
+}
+
 void SubjectSlot::publish(const GaitEstimate& est, const Vector6& angle, std::uint8_t angle_valid,
                           const svc::StateMeta& meta_in, std::int64_t receipt_ns) {
   svc::StateMeta meta = meta_in;
@@ -346,7 +360,9 @@ void SubjectSlot::publish(const GaitEstimate& est, const Vector6& angle, std::ui
   svc::to_msg(est, angle, angle_valid, meta, out_);
   const std::int64_t now = svc::mono_ns();
   out_.publish_mono_ns(now);
-  if (shared_.publish(out_)) {
+  if (withhold_before_takeover(meta.stamp_ns)) {
+    shared_.withheld.fetch_add(1, std::memory_order_relaxed);
+  } else if (shared_.publish(out_)) {
     shared_.published.fetch_add(1, std::memory_order_relaxed);
   } else {
     shared_.publish_failures.fetch_add(1, std::memory_order_relaxed);

@@ -48,6 +48,9 @@ struct SharedContext {
   std::size_t inbox_depth = 16;
   std::size_t event_inbox_depth = 16;
   std::int64_t event_clock_window_ns = 5'000'000'000;  ///< G30: farther from the joint stamps = another clock
+  /// G32: withhold a subject's states until it has been locked this long (0 = publish all).
+  std::int64_t takeover_hold_ns = 0;
+  std::atomic<std::uint64_t> withheld{0};  ///< states not written before the takeover (G32)
   /// Writes a GaitState (thread-safe); false when the write failed.
   std::function<bool(const msg::GaitState&)> publish;
   svc::ReasonCounters reasons;
@@ -117,6 +120,7 @@ class SubjectSlot {
   /// After a divergence: did the estimator lock on again half a cycle off (legs swapped)?
   void check_half_cycle_jump(const GaitEstimate& est, std::int64_t stamp_ns);
   /// Publishes out_ filled from `est`; latency/overrun accounting when receipt_ns > 0.
+  bool withhold_before_takeover(std::int64_t stamp_ns);
   void publish(const GaitEstimate& est, const Vector6& angle, std::uint8_t angle_valid,
                const svc::StateMeta& meta, std::int64_t receipt_ns);
   /// last_locked_ predicted to source time stamp_ns into bridged_ / bridged_angle_.
@@ -159,6 +163,8 @@ class SubjectSlot {
   std::uint8_t last_locked_angle_valid_ = 0;
   std::int64_t last_locked_stamp_ns_ = 0;
   bool have_locked_ = false;
+  std::int64_t locked_since_ns_ = INT64_MIN;  ///< G32: stamp since which the subject is locked
+  bool taken_over_ = false;                   ///< G32: the hold has passed; publish everything
   // Half-cycle jump check: the last conforming locked estimate before a divergence episode.
   GaitEstimate reference_;
   std::int64_t reference_stamp_ns_ = 0;

@@ -235,6 +235,7 @@ int run(int argc, char** argv) {
     pc.profile = profile;
     pc.name = "gaitcast-demo-logger";
     pc.loopback_transports = transports == "udp+shm" ? dds::LoopbackTransports::kUdpAndShm : dds::LoopbackTransports::kUdp;
+    pc.ownership = dds::ownership_from_environment();  // must match the services' dds.ownership
     auto participant = dds::Participant::create(pc);
 
     // What the control loop acts on: the newest events. What the log gets: every sample.

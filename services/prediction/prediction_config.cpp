@@ -14,6 +14,8 @@ void add_keys(svc::ConfigSchema& s, PredictionConfig& c) {
   s.add_string("prediction.event_rule", &c.event_rule, rule, "Time-to-event rule: eq. (36) (next-cycle) or with a grace period");
   s.add_double("prediction.event_grace", &c.event_grace, 0.0, 0.49, "cycles", "Grace period of the grace rule");
   s.add_int("prediction.request_workers", &c.request_workers, 1, 16, "threads", "Threads answering horizon requests");
+  s.add_int("prediction.ownership_strength", &c.common.ownership_strength, 0, 2147483647, "",
+            "With dds.ownership = exclusive: this instance's strength; the primary the higher, its standby lower (G32)");
   s.add_int("prediction.queue_depth", &c.queue_depth, 16, 65536, "samples", "Queued states or requests before the oldest is dropped");
 }
 

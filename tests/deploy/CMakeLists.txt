@@ -10,6 +10,9 @@ set(deploy_out ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(gaitcast-dds-probe gaitcast_dds_probe.cpp)
 target_link_libraries(gaitcast-dds-probe PRIVATE gaitcast_dds gaitcast_runtime CLI11::CLI11)
+add_executable(gaitcast-failover-probe failover_probe.cpp)
+target_link_libraries(gaitcast-failover-probe PRIVATE gaitcast_dds gaitcast_runtime CLI11::CLI11)
+# Read by failover_test.py (deploy_failover below).
 
 # libfastrtps 2.9 trips ASan's new-delete-type-mismatch check (see tests/integration).
 set(deploy_env "")
@@ -150,6 +153,13 @@ foreach(kind exo-labpc discovery-server-xml)
                        RUN_SERIAL TRUE FIXTURES_REQUIRED services_model
                        LABELS "deploy;dds;netns;services" ENVIRONMENT "${deploy_env}")
 endforeach()
+
+# Fail-over: primary and standby estimator + prediction service, kill -9, return (G32).
+add_test(NAME deploy_failover
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failover_test.sh ${services_bin} ${services_fixture}/model.json ${deploy_out})
+set_tests_properties(deploy_failover PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                     FIXTURES_REQUIRED services_model LABELS "deploy;dds;netns;services"
+                     ENVIRONMENT "${deploy_env}")
 
 # Cyclone DDS subscriber <- the real estimator and prediction service (domain 172).
 if(TARGET gaitcast-cyclone-sub)

@@ -32,6 +32,7 @@ gaitcast_add_dds_test(test_loopback_qos)
 gaitcast_add_dds_test(test_profiles)
 gaitcast_add_dds_test(test_runtime)
 gaitcast_add_dds_test(test_type_support)
+gaitcast_add_dds_test(test_ownership)
 
 # The same IDL through Cyclone DDS's idlc (C), for applications on other DDS implementations.
 find_program(CYCLONE_IDLC idlc)

@@ -157,8 +157,12 @@ struct Options {
   std::chrono::milliseconds request_timeout{500};   ///< default horizon timeout
   std::chrono::milliseconds stale_after{250};       ///< events/state older than this: kStale (G50)
   std::chrono::milliseconds health_stale_after{3000};  ///< status is ~1 Hz
-  /// Options with domain, profile and transports from GAITCAST_DDS_DOMAIN,
-  /// GAITCAST_DDS_PROFILE and GAITCAST_DDS_TRANSPORTS (udp+shm), like the services.
+  /// Read events, states and replies with EXCLUSIVE ownership: required when the services run
+  /// as primary and standby (dds.ownership = exclusive, docs/deployment.md); false: SHARED.
+  bool exclusive_ownership = false;
+  /// Options with domain, profile, transports and ownership from GAITCAST_DDS_DOMAIN,
+  /// GAITCAST_DDS_PROFILE, GAITCAST_DDS_TRANSPORTS (udp+shm) and GAITCAST_DDS_OWNERSHIP
+  /// (exclusive), like the services.
   GAITCAST_CLIENT_API static Options from_environment(const std::string& subject);
 };
 
