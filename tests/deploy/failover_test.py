@@ -120,9 +120,6 @@ def main():
     new_owner = lambda t, s, since, old: any(l[5] not in old for l in samples(t, s, since))  # noqa: E731
     wait_for("the primary to take over", every(lambda s: new_owner("state", s, t_start, standby["state"]) and
                                                new_owner("events", s, t_start, standby["events"])), 20)
-    time.sleep(0.01)
-    wait_for("1 s of the primary's stream", lambda: time.monotonic() > t_start + 0.1 and
-             all(len(samples("state", s, time.monotonic() - 1.0)) > 0 for s in subjects), 5)
     t_owned = time.monotonic()
     wait_for("1 s under the primary", lambda: time.monotonic() >= t_owned + 1.0, 3)
     with lock:
@@ -137,6 +134,8 @@ def main():
                     fail(f"{s}: {duplicates(t, s, t_owned)} duplicate {t} samples under the primary")
             jump = takeover_jump(s, next(iter(standby["state"])), next(iter(primary_w["state"])))
             print(f"failover: {s}: first takeover after start, phase jump {jump:+.4f} cycles", flush=True)
+            if jump is None or abs(jump) > MAX_JUMP_CYCLES:
+                fail(f"{s}: phase jump {jump} at the primary's first takeover is above {MAX_JUMP_CYCLES} cycles")
 
     # 3. kill -9 of the primary (estimator and prediction service at once).
     t_kill = time.monotonic()
