@@ -83,10 +83,10 @@ def gap_after(topic, subject, t_kill, dead):
     return None if first_new is None else first_new - last_dead
 
 
-def takeover_jump(subject, old, new):
-    """Phase of the new owner's first state against the old owner's last one, advanced by the
+def takeover_jump(subject, old, new, topic="state"):
+    """Phase of the new owner's first sample against the old owner's last one, advanced by the
     old owner's median phase step per joint_seq: the jump a controller would see."""
-    s = samples("state", subject)
+    s = samples(topic, subject)
     first_new = next(l for l in s if l[5] == new)
     before = [l for l in s if l[5] == old and l[2] <= first_new[2]]
     if len(before) < 10:
@@ -132,10 +132,11 @@ def main():
                     fail(f"{s}: {t} from the standby while the primary owned it (ownership not exclusive?)")
                 if duplicates(t, s, t_owned) > 0:
                     fail(f"{s}: {duplicates(t, s, t_owned)} duplicate {t} samples under the primary")
-            jump = takeover_jump(s, next(iter(standby["state"])), next(iter(primary_w["state"])))
-            print(f"failover: {s}: first takeover after start, phase jump {jump:+.4f} cycles", flush=True)
-            if jump is None or abs(jump) > MAX_JUMP_CYCLES:
-                fail(f"{s}: phase jump {jump} at the primary's first takeover is above {MAX_JUMP_CYCLES} cycles")
+            for t in ("state", "events"):
+                jump = takeover_jump(s, next(iter(standby[t])), next(iter(primary_w[t])), t)
+                print(f"failover: {s}: {t}: first takeover after start, phase jump {jump:+.4f} cycles", flush=True)
+                if jump is None or abs(jump) > MAX_JUMP_CYCLES:
+                    fail(f"{s}: {t} phase jump {jump} at the primary's first takeover is above {MAX_JUMP_CYCLES} cycles")
 
     # 3. kill -9 of the primary (estimator and prediction service at once).
     t_kill = time.monotonic()
@@ -163,12 +164,13 @@ def main():
     wait_for("0.5 s under the restarted primary", lambda: time.monotonic() >= t_back + 0.5, 3)
     with lock:
         for s in subjects:
-            new = next(iter(writers_since("state", s, t_restart) - old["state"]))
-            jump = takeover_jump(s, next(iter(standby["state"])), new)
-            print(f"failover: {s}: takeover by the restarted primary {t_back - t_restart:.2f} s after its start, "
-                  f"phase jump {jump:+.4f} cycles", flush=True)
-            if jump is None or abs(jump) > MAX_JUMP_CYCLES:
-                fail(f"{s}: phase jump {jump} at the takeover is above {MAX_JUMP_CYCLES} cycles")
+            for t in ("state", "events"):
+                new = next(iter(writers_since(t, s, t_restart) - old[t]))
+                jump = takeover_jump(s, next(iter(standby[t])), new, t)
+                print(f"failover: {s}: {t}: takeover by the restarted primary {t_back - t_restart:.2f} s after its "
+                      f"start, phase jump {jump:+.4f} cycles", flush=True)
+                if jump is None or abs(jump) > MAX_JUMP_CYCLES:
+                    fail(f"{s}: {t} phase jump {jump} at the takeover is above {MAX_JUMP_CYCLES} cycles")
             dup = duplicates("state", s, t_restart)
             # At most the one joint_seq both wrote while the ownership changed hands.
             if dup > 1:
