@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -21,9 +24,73 @@ struct Task {
   std::shared_ptr<const GaitModel> model;
 };
 
+/// G14: the folder a trial was loaded from stands for its data set (lab).
+std::string data_set_of(const Trial& t) { return std::filesystem::path(t.path).parent_path().lexically_normal().string(); }
+
 double factor(const Coverage& c, const CalibrationConfig& cfg) {
   if (c.n < cfg.min_samples) return 1.0;
   return std::clamp(c.scale_for(cfg.target), cfg.min_factor, cfg.max_factor);
+}
+
+/// Held-out errors of one way of forming folds.
+struct Collected {
+  Coverage angle, velocity;
+  std::array<Coverage, kEvents> events{};
+  int folds = 0, failed = 0;
+  std::size_t tasks = 0;
+};
+
+/// Trains a model on each fold's complement (group i in fold i mod K) and runs the fold's trials
+/// through the estimator as validate does, collecting every held-out error against its sigma.
+Collected collect(const Dataset& data, const TrainingConfig& training, const TrialRunConfig& run,
+                  const CalibrationConfig& cfg, const std::vector<std::string>& groups,
+                  const std::function<std::string(const Trial&)>& group_of) {
+  Collected out;
+  const int k_folds = std::min<int>(cfg.folds, static_cast<int>(groups.size()));
+  std::map<std::string, int> fold_of;
+  for (std::size_t i = 0; i < groups.size(); ++i) fold_of[groups[i]] = static_cast<int>(i) % k_folds;
+  std::vector<Task> tasks;
+  for (int f = 0; f < k_folds; ++f) {
+    std::vector<std::size_t> train, test;
+    for (std::size_t t = 0; t < data.trials.size(); ++t) (fold_of[group_of(data.trials[t])] == f ? test : train).push_back(t);
+    std::shared_ptr<const GaitModel> model;
+    try {
+      model = std::make_shared<const GaitModel>(train_model(subset(data, train), training));
+    } catch (const std::exception&) {
+      ++out.failed;  // too few strides left: that fold is left out, counted
+      continue;
+    }
+    for (std::size_t t : test) tasks.push_back({t, model});
+  }
+  out.folds = k_folds - out.failed;
+  out.tasks = tasks.size();
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  const int rule = static_cast<int>(run.predictor.rule);
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < tasks.size(); k = next++) {
+      TrialRunConfig rc = run;
+      rc.record_instants = rc.record_snapshots = false;
+      TrialRun tr;
+      try {
+        const TrialTruth truth(data.trials[tasks[k].trial], run.filter);
+        tr = run_trial(truth, static_cast<int>(tasks[k].trial), tasks[k].model, rc);
+      } catch (const std::exception&) {
+        continue;  // a trial validate would also report as failed
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      const MetricBlock& blk = tr.run.main;
+      out.angle.merge(blk.angle_coverage);
+      out.velocity.merge(blk.velocity_coverage);
+      for (const EventError& e : blk.events[static_cast<std::size_t>(rule)])
+        out.events[static_cast<std::size_t>(e.event)].add(e.predicted_s - e.t_event_s, e.std_s);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::min<int>(cfg.jobs, static_cast<int>(tasks.size())); ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return out;
 }
 
 }  // namespace
@@ -43,56 +110,29 @@ CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfi
     res.skipped = "calibration needs at least 2 subjects, found " + std::to_string(ids.size());
     return res;
   }
-  // Subject-grouped folds: subject i goes to fold i mod K, so no subject is both trained and scored.
-  const int k_folds = std::min<int>(cfg.folds, static_cast<int>(ids.size()));
-  std::map<std::string, int> fold_of;
-  for (std::size_t i = 0; i < ids.size(); ++i) fold_of[ids[i]] = static_cast<int>(i) % k_folds;
-  std::vector<Task> tasks;
-  for (int f = 0; f < k_folds; ++f) {
-    std::vector<std::size_t> train, test;
-    for (std::size_t t = 0; t < data.trials.size(); ++t) (fold_of[data.trials[t].subject_id] == f ? test : train).push_back(t);
-    std::shared_ptr<const GaitModel> model;
-    try {
-      model = std::make_shared<const GaitModel>(train_model(subset(data, train), training));
-    } catch (const std::exception&) {
-      ++res.folds_failed;  // too few strides left: that fold is left out, counted
-      continue;
-    }
-    for (std::size_t t : test) tasks.push_back({t, model});
-  }
-  std::mutex mu;
-  std::atomic<std::size_t> next{0};
-  const int rule = static_cast<int>(run.predictor.rule);
-  auto worker = [&]() {
-    for (std::size_t k = next++; k < tasks.size(); k = next++) {
-      TrialRunConfig rc = run;
-      rc.record_instants = rc.record_snapshots = false;
-      TrialRun tr;
-      try {
-        const TrialTruth truth(data.trials[tasks[k].trial], run.filter);
-        tr = run_trial(truth, static_cast<int>(tasks[k].trial), tasks[k].model, rc);
-      } catch (const std::exception&) {
-        continue;  // a trial validate would also report as failed
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      const MetricBlock& blk = tr.run.main;
-      res.angle.merge(blk.angle_coverage);
-      res.velocity.merge(blk.velocity_coverage);
-      for (const EventError& e : blk.events[static_cast<std::size_t>(rule)])
-        res.events[static_cast<std::size_t>(e.event)].add(e.predicted_s - e.t_event_s, e.std_s);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < std::min<int>(cfg.jobs, static_cast<int>(tasks.size())); ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-
-  if (tasks.empty()) {
+  // G10: subject-grouped folds, so no subject is both trained and scored.
+  const Collected by_subject = collect(data, training, run, cfg, ids, [](const Trial& t) { return t.subject_id; });
+  if (by_subject.tasks == 0) {
     res.skipped = "calibration: no fold could be trained";
     return res;
   }
+  // G14: with several data sets, event times are calibrated on folds that hold out whole data
+  // sets: a new lab's event definitions shift its event times, not its joint velocities.
+  std::set<std::string> set_names;
+  for (const Trial& t : data.trials) set_names.insert(data_set_of(t));
+  Collected by_set;
+  if (cfg.by_data_set && set_names.size() >= 2)
+    by_set = collect(data, training, run, cfg, {set_names.begin(), set_names.end()}, data_set_of);
+  const bool events_by_set = by_set.tasks > 0;
+  res.events_grouped_by = events_by_set ? "data set" : "subject";
+  const Collected& ev_src = events_by_set ? by_set : by_subject;
+  res.angle = by_subject.angle;
+  res.velocity = by_subject.velocity;
+  res.events = ev_src.events;
+  res.folds_failed = by_subject.failed + by_set.failed;
+
   UncertaintyCalibration& c = res.factors;
-  c.folds = k_folds - res.folds_failed;
+  c.folds = by_subject.folds;
   c.target = cfg.target;
   c.angle = factor(res.angle, cfg);
   c.velocity = factor(res.velocity, cfg);

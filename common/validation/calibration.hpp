@@ -22,14 +22,18 @@ struct CalibrationConfig {
   double min_factor = 0.5, max_factor = 20.0;
   std::int64_t min_samples = 30;  ///< fewer held-out predictions of a kind: its factor stays 1
   int jobs = 1;
+  /// G14: when the trials come from two or more folders (data sets), the event-time factors come
+  /// from folds that hold out whole folders instead of whole subjects; false: subjects only (G10).
+  bool by_data_set = true;
 };
 
 struct CalibrationResult {
   UncertaintyCalibration factors;   ///< folds = 0 when skipped
   std::string skipped;              ///< why it was not done (fewer than 2 subjects, off, ...)
   Coverage angle, velocity;         ///< held-out coverage before the factors
-  std::array<Coverage, kEvents> events{};
+  std::array<Coverage, kEvents> events{};  ///< held out as events_grouped_by says
   int folds_failed = 0;             ///< folds whose training failed (left out)
+  std::string events_grouped_by;    ///< what the event factors' folds held out: "subject" or "data set" (G14)
 };
 
 /// Trains one model per fold on the other subjects, runs the fold's trials through the

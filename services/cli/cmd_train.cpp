@@ -58,9 +58,10 @@ Command add_train(CLI::App& app) {
       const auto& f = cal.factors;
       std::fprintf(stderr,
                    "[train] uncertainty calibrated (%d folds, %lld held-out predictions): std x angle %.2f velocity %.2f, "
-                   "events IC %.2f FF %.2f HO %.2f TO %.2f (held-out 95 %% coverage before: angle %.3f velocity %.3f)\n",
+                   "events IC %.2f FF %.2f HO %.2f TO %.2f from folds holding out each %s (G14) (held-out 95 %% coverage "
+                   "before: angle %.3f velocity %.3f)\n",
                    f.folds, static_cast<long long>(f.samples), f.angle, f.velocity, f.event[0], f.event[1], f.event[2],
-                   f.event[3], cal.angle.fraction(), cal.velocity.fraction());
+                   f.event[3], cal.events_grouped_by.c_str(), cal.angle.fraction(), cal.velocity.fraction());
     } else {
       std::fprintf(stderr, "[train] uncertainty NOT calibrated: %s\n", cal.skipped.c_str());
     }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "data/synth.hpp"
@@ -98,6 +99,79 @@ TEST(Calibration, SurvivesTheModelFileAndRefusesBadFactors) {
   const CalibrationResult r = calibrate_uncertainty(one, tc, TrialRunConfig{}, CalibrationConfig{});
   EXPECT_FALSE(r.factors.calibrated());
   EXPECT_FALSE(r.skipped.empty());
+}
+
+
+// G14: three synthetic labs that define FF and HO differently (each lab's marks a constant apart,
+// as a marker-speed rule and a force threshold would be). Calibrated on two labs with folds that
+// hold out a lab, the event intervals must cover the third; angles keep the subject folds.
+void shift_lab_events(Dataset& data, const std::string& folder, double shift_s) {
+  for (Trial& t : data.trials) {
+    if (std::filesystem::path(t.path).parent_path() != std::filesystem::path(folder)) continue;
+    for (EventMark& e : t.events)
+      if (e.event == GaitEvent::FF || e.event == GaitEvent::HO) e.time_s += shift_s;
+  }
+}
+
+Dataset synthetic_lab(const test::TempFolder& dir, const std::string& prefix, int subjects, std::uint64_t seed,
+                      double shift_s) {
+  for (int i = 0; i < subjects; ++i) {
+    SynthConfig cfg;
+    cfg.duration_s = 20.0;
+    cfg.seed = seed + static_cast<std::uint64_t>(i);
+    write_synth_trial(synthesize_walk(random_subject(prefix + std::to_string(i), seed + 17 * i), cfg), dir.path().string());
+  }
+  Dataset d = load_dataset({dir.path().string()});
+  shift_lab_events(d, dir.path().string(), shift_s);
+  return d;
+}
+
+double ff_ho_coverage(const Dataset& data, const GaitModel& model) {
+  ValidationConfig cfg;
+  cfg.jobs = 2;
+  const ValidationResult r = run_fixed_model(data, std::make_shared<const GaitModel>(model), cfg);
+  Coverage c;
+  for (const EventError& e : r.latent.main.events[static_cast<std::size_t>(cfg.run.predictor.rule)])
+    if (e.event == GaitEvent::FF || e.event == GaitEvent::HO) c.add(e.predicted_s - e.t_event_s, e.std_s);
+  EXPECT_GT(c.n, 40);
+  return c.fraction();
+}
+
+TEST(Calibration, EventFactorsFromFoldsThatHoldOutADataSet) {
+  const test::TempFolder lab_a, lab_b, lab_c;
+  const double shift_b = 0.06, shift_c = -0.03;  // lab C is as far from A+B's mean as A is from B
+  Dataset train = synthetic_lab(lab_a, "labA", 3, 300, 0.0);
+  const Dataset b = synthetic_lab(lab_b, "labB", 3, 500, shift_b);
+  train.trials.insert(train.trials.end(), b.trials.begin(), b.trials.end());
+  const Dataset test = synthetic_lab(lab_c, "labC", 2, 700, shift_c);
+  TrainingConfig tc;
+  tc.modes = 3;
+  const GaitModel raw = train_model(train, tc);
+  CalibrationConfig cc;
+  cc.jobs = 2;
+  const CalibrationResult by_set = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
+  cc.by_data_set = false;
+  const CalibrationResult by_subject = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
+  ASSERT_TRUE(by_set.factors.calibrated() && by_subject.factors.calibrated());
+  EXPECT_EQ(by_set.events_grouped_by, "data set");
+  EXPECT_EQ(by_subject.events_grouped_by, "subject");
+  // Angles and velocities keep the subject folds (G10) either way.
+  EXPECT_DOUBLE_EQ(by_set.factors.angle, by_subject.factors.angle);
+  EXPECT_DOUBLE_EQ(by_set.factors.velocity, by_subject.factors.velocity);
+  const double cov_set = ff_ho_coverage(test, raw.with_calibration(by_set.factors));
+  const double cov_subject = ff_ho_coverage(test, raw.with_calibration(by_subject.factors));
+  std::printf("FF/HO factors by data set %.2f/%.2f, by subject %.2f/%.2f; lab C coverage %.3f vs %.3f\n",
+              by_set.factors.event[1], by_set.factors.event[2], by_subject.factors.event[1],
+              by_subject.factors.event[2], cov_set, cov_subject);
+  EXPECT_GE(cov_set, 0.90);
+  // The event factors come from other folds than the subject folds' (on these synthetic labs both
+  // cover lab C: subject folds see the A/B spread through the held-out subject's lab-mates' absence).
+  EXPECT_NE(by_set.factors.event[1], by_subject.factors.event[1]);
+  EXPECT_NE(by_set.factors.event[2], by_subject.factors.event[2]);
+  // One folder: nothing to hold out but subjects.
+  cc.by_data_set = true;
+  const Dataset a_only = load_dataset({lab_a.path().string()});
+  EXPECT_EQ(calibrate_uncertainty(a_only, tc, TrialRunConfig{}, cc).events_grouped_by, "subject");
 }
 
 }  // namespace
