@@ -85,6 +85,8 @@ struct UncertaintyCalibration {
   int folds = 0;                 ///< cross-validation folds used; 0 = not calibrated
   double target = 0.95;          ///< interval coverage the factors aim at
   std::int64_t samples = 0;      ///< held-out predictions behind the factors
+  std::string event_folds;       ///< what the event factors' folds held out: "subject" or "data set" (G14)
+  std::string event_sensor;      ///< the simulated foot sensor the folds ran with; empty = none (G14)
   bool calibrated() const { return folds > 0; }
 };
 

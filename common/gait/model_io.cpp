@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 namespace gaitcast {
 namespace {
@@ -140,7 +141,8 @@ std::string model_to_json(const GaitModel& model) {
     json ev = json::object();
     for (GaitEvent e : kAllEvents) ev[to_string(e)] = cal.event[static_cast<std::size_t>(e)];
     j["calibration"] = {{"angle_std_scale", cal.angle}, {"velocity_std_scale", cal.velocity}, {"event_std_scale", ev},
-                        {"folds", cal.folds}, {"target", cal.target}, {"samples", cal.samples}};
+                        {"folds", cal.folds}, {"target", cal.target}, {"samples", cal.samples},
+                        {"event_folds", cal.event_folds}, {"event_sensor", cal.event_sensor}};
   }
   return j.dump(1);
 }
@@ -298,6 +300,12 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
     cal.folds = count(r.at(cj, "/calibration", "folds"), "/calibration/folds");
     cal.target = r.number(cj, "/calibration", "target");
     cal.samples = count(r.at(cj, "/calibration", "samples"), "/calibration/samples");
+    // Optional (files from before G14): how the factors were learned, shown by model-info.
+    for (auto [key, field] : {std::pair{"event_folds", &cal.event_folds}, std::pair{"event_sensor", &cal.event_sensor}}) {
+      if (!cj.contains(key)) continue;
+      if (!cj[key].is_string()) r.fail(std::string("/calibration/") + key, "expected a string");
+      *field = cj[key].get<std::string>();
+    }
   }
   try {
     const GaitModel model(h, C, EH, Eb, avail, sigma2, st, pv);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <filesystem>
 #include <map>
@@ -26,6 +27,15 @@ struct Task {
 
 /// G14: the folder a trial was loaded from stands for its data set (lab).
 std::string data_set_of(const Trial& t) { return std::filesystem::path(t.path).parent_path().lexically_normal().string(); }
+
+/// "IC,TO, delay 10 ms, jitter 5 ms, miss 0.05, false 0 Hz"; empty without a sensor.
+std::string describe(const EventSensorConfig& s) {
+  if (!s.enabled()) return {};
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ", delay %g ms, jitter %g ms, miss %g, false %g Hz", s.delay_s * 1e3, s.jitter_s * 1e3,
+                s.miss, s.false_rate_hz);
+  return to_string(s.events) + buf;
+}
 
 double factor(const Coverage& c, const CalibrationConfig& cfg) {
   if (c.n < cfg.min_samples) return 1.0;
@@ -133,6 +143,8 @@ CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfi
 
   UncertaintyCalibration& c = res.factors;
   c.folds = by_subject.folds;
+  c.event_folds = res.events_grouped_by;
+  c.event_sensor = describe(run.event_sensor);
   c.target = cfg.target;
   c.angle = factor(res.angle, cfg);
   c.velocity = factor(res.velocity, cfg);

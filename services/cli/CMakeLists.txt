@@ -5,6 +5,7 @@ add_executable(gaitcast
   cmd_model_info.cpp
   cmd_adapt.cpp
   cmd_validate.cpp
+  event_sensor_options.cpp
 )
 target_link_libraries(gaitcast PRIVATE gaitcast_core gaitcast_validation CLI11::CLI11)
 # validate runs the figure script from the binary's folder (build/bin).

@@ -50,7 +50,8 @@ nlohmann::json info_json(const GaitModel& m, const std::string& path) {
     nlohmann::json ev = nlohmann::json::object();
     for (GaitEvent e : kAllEvents) ev[to_string(e)] = c.event[static_cast<std::size_t>(e)];
     j["calibration"] = {{"angle_std_scale", c.angle}, {"velocity_std_scale", c.velocity}, {"event_std_scale", ev},
-                        {"folds", c.folds}, {"target", c.target}, {"samples", c.samples}};
+                        {"folds", c.folds}, {"target", c.target}, {"samples", c.samples},
+                        {"event_folds", c.event_folds}, {"event_sensor", c.event_sensor}};
   } else {
     j["calibration"] = nullptr;
   }
@@ -106,6 +107,9 @@ Command add_model_info(CLI::App& app) {
     if (c.calibrated()) {
       std::printf("  uncertainty calibration (%d folds, target %.2f): std x angle %.2f, velocity %.2f, IC %.2f, FF %.2f, HO %.2f, TO %.2f\n",
                   c.folds, c.target, c.angle, c.velocity, c.event[0], c.event[1], c.event[2], c.event[3]);
+      std::printf("  event factors from folds holding out each %s (G14), foot sensor in the folds: %s\n",
+                  c.event_folds.empty() ? "subject" : c.event_folds.c_str(),
+                  c.event_sensor.empty() ? "none" : c.event_sensor.c_str());
     } else {
       std::printf("  uncertainty calibration: none (train with --calibration-folds > 0)\n");
     }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "event_sensor_options.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
 #include "gait/training.hpp"
@@ -21,6 +22,7 @@ Command add_train(CLI::App& app) {
     double event_weight = 50.0;
     int calibration_folds = validation::CalibrationConfig{}.folds;
     int jobs = 2;
+    EventSensorOptions sensor;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("--data", o->data, "Data folder(s) of trials")->required()->expected(1, -1);
@@ -37,6 +39,7 @@ Command add_train(CLI::App& app) {
                   "Calibrate the predicted uncertainty by subject-grouped cross-validation (docs/method.md G10; 0 = off)")
       ->check(CLI::Range(0, 100))->capture_default_str();
   sub->add_option("--jobs", o->jobs, "Worker threads for the calibration")->check(CLI::Range(1, 64))->capture_default_str();
+  add_event_sensor_options(sub, o->sensor);  // G14: calibrate for the sensed case
   return [o]() {
     const auto t0 = std::chrono::steady_clock::now();
     o->cfg.event_weight = {o->event_weight, o->event_weight, o->event_weight};
@@ -52,16 +55,17 @@ Command add_train(CLI::App& app) {
     cc.jobs = o->jobs;
     validation::TrialRunConfig run;  // the estimator and predictor as deployed (Table II defaults)
     run.filter = o->cfg.filter;
+    run.event_sensor = event_sensor_config(o->sensor);
     const auto cal = validation::calibrate_uncertainty(data, o->cfg, run, cc);
     const GaitModel out = cal.factors.calibrated() ? model.with_calibration(cal.factors) : model;
     if (cal.factors.calibrated()) {
       const auto& f = cal.factors;
       std::fprintf(stderr,
                    "[train] uncertainty calibrated (%d folds, %lld held-out predictions): std x angle %.2f velocity %.2f, "
-                   "events IC %.2f FF %.2f HO %.2f TO %.2f from folds holding out each %s (G14) (held-out 95 %% coverage "
-                   "before: angle %.3f velocity %.3f)\n",
+                   "events IC %.2f FF %.2f HO %.2f TO %.2f from folds holding out each %s (G14), foot sensor %s (held-out "
+                   "95 %% coverage before: angle %.3f velocity %.3f)\n",
                    f.folds, static_cast<long long>(f.samples), f.angle, f.velocity, f.event[0], f.event[1], f.event[2],
-                   f.event[3], cal.events_grouped_by.c_str(), cal.angle.fraction(), cal.velocity.fraction());
+                   f.event[3], cal.events_grouped_by.c_str(), f.event_sensor.empty() ? "none" : f.event_sensor.c_str(), cal.angle.fraction(), cal.velocity.fraction());
     } else {
       std::fprintf(stderr, "[train] uncertainty NOT calibrated: %s\n", cal.skipped.c_str());
     }

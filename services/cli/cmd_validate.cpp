@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "event_sensor_options.hpp"
 #include "data/sha256.hpp"
 #include "data/trial_io.hpp"
 #include "gait/model_io.hpp"
@@ -34,9 +35,7 @@ struct ValidateOpts {
   int modes = TrainingConfig{}.modes;
   double q_scale = 1.0, baseline_q_factor = 0.1, diff_cutoff_hz = 15.0;
   double adapt_q_factor = EstimatorConfig{}.adapt_q_factor;
-  std::string event_sensor;
-  double sensor_delay_ms = 0.0, sensor_jitter_ms = 0.0, sensor_miss = 0.0, sensor_false_hz = 0.0;
-  std::uint64_t sensor_seed = 1;
+  EventSensorOptions sensor;
   int calibration_folds = validation::CalibrationConfig{}.folds;
   bool no_plots = false, no_peers = false;
   double calibration_walk_s = 0.0, prior_strides = AdaptationConfig{}.prior_strides;
@@ -162,17 +161,7 @@ Command add_validate(CLI::App& app) {
   sub->add_option("--peer-train-data", o->peer_train_data,
                   "fixed-model: folder(s) of trials to fit the peers on (normally the model's training data)")
       ->expected(1, -1);
-  sub->add_option("--event-sensor", o->event_sensor,
-                  "Simulated foot sensor from the trials' events, e.g. IC,TO (default: none)");
-  sub->add_option("--event-sensor-delay-ms", o->sensor_delay_ms, "Foot sensor: report latency after the event, ms")
-      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
-  sub->add_option("--event-sensor-jitter-ms", o->sensor_jitter_ms, "Foot sensor: std of the stamp error, ms")
-      ->check(CLI::Range(0.0, 1000.0))->capture_default_str();
-  sub->add_option("--event-sensor-miss", o->sensor_miss, "Foot sensor: probability that an event is not reported")
-      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
-  sub->add_option("--event-sensor-false-rate-hz", o->sensor_false_hz, "Foot sensor: false reports per second and leg")
-      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
-  sub->add_option("--event-sensor-seed", o->sensor_seed, "Foot sensor: random seed")->capture_default_str();
+  add_event_sensor_options(sub, o->sensor);
   sub->add_option("--calibration-s", o->calibration_walk_s,
                   "personalize: adapt from each trial's first seconds, score the rest (fixed-model: score the rest only)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
@@ -213,17 +202,11 @@ Command add_validate(CLI::App& app) {
     cfg.run.estimator.adapt_q_factor = o->adapt_q_factor;
     cfg.run.predictor.rule = parse_event_rule(o->event_rule);
     cfg.calibration.folds = o->calibration_folds;
-    if (!o->event_sensor.empty()) {
-      EventSensorConfig& es = cfg.run.event_sensor;
-      es.events = parse_event_kinds(o->event_sensor);
-      es.delay_s = o->sensor_delay_ms * 1e-3;
-      es.jitter_s = o->sensor_jitter_ms * 1e-3;
-      es.miss = o->sensor_miss;
-      es.false_rate_hz = o->sensor_false_hz;
-      es.seed = o->sensor_seed;
-      validate(es);
+    cfg.run.event_sensor = event_sensor_config(o->sensor);
+    if (cfg.run.event_sensor.enabled()) {
+      const EventSensorConfig& es = cfg.run.event_sensor;
       std::fprintf(stderr, "[validate] simulated foot sensor: %s, delay %.1f ms, jitter %.1f ms, miss %.2f, false %.2f Hz\n",
-                   to_string(es.events).c_str(), o->sensor_delay_ms, o->sensor_jitter_ms, es.miss, es.false_rate_hz);
+                   to_string(es.events).c_str(), o->sensor.delay_ms, o->sensor.jitter_ms, es.miss, es.false_rate_hz);
     }
     cfg.progress = [](const std::string& msg) { std::fprintf(stderr, "[validate] %s\n", msg.c_str()); };
     cfg.calibration_walk_s = o->calibration_walk_s;

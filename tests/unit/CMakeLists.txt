@@ -35,5 +35,7 @@ gaitcast_add_test(test_adaptation SOURCES test_adaptation.cpp LIBS gaitcast_vali
 gaitcast_add_test(test_adaptation_record SOURCES test_adaptation_record.cpp LIBS gaitcast_record)
 add_test(NAME cli_adapt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_adapt.sh $<TARGET_FILE:gaitcast>)
 set_tests_properties(cli_adapt PROPERTIES TIMEOUT 120)
+add_test(NAME cli_train_sensor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_train_sensor.sh $<TARGET_FILE:gaitcast>)
+set_tests_properties(cli_train_sensor PROPERTIES TIMEOUT 120)
 gaitcast_add_test(test_personalize SOURCES test_personalize.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_slow_walking SOURCES test_slow_walking.cpp LIBS gaitcast_validation)

@@ -82,8 +82,21 @@ TEST(Calibration, SurvivesTheModelFileAndRefusesBadFactors) {
   c.event = {3.0, 1.1, 2.5, 1.2};
   c.folds = 5;
   c.samples = 1234;
+  c.event_folds = "data set";
+  c.event_sensor = "IC,TO, delay 10 ms, jitter 5 ms, miss 0.05, false 0 Hz";
   const GaitModel m = train_model(train, tc).with_calibration(c);
   const GaitModel back = model_from_json(model_to_json(m));
+  EXPECT_EQ(back.calibration().event_folds, "data set");  // G14: how the factors were learned
+  EXPECT_EQ(back.calibration().event_sensor, c.event_sensor);
+  {  // a file from before G14 has neither key: it loads, with the conditions unknown (empty)
+    nlohmann::json old = nlohmann::json::parse(model_to_json(m));
+    old["calibration"].erase("event_folds");
+    old["calibration"].erase("event_sensor");
+    const GaitModel prior = model_from_json(old.dump());
+    EXPECT_TRUE(prior.calibration().event_folds.empty() && prior.calibration().event_sensor.empty());
+    old["calibration"]["event_sensor"] = 5;
+    EXPECT_THROW(model_from_json(old.dump()), ModelFormatError);
+  }
   EXPECT_EQ(back.calibration().folds, 5);
   EXPECT_DOUBLE_EQ(back.calibration().angle, 1.5);
   EXPECT_DOUBLE_EQ(back.calibration().event[2], 2.5);
@@ -154,6 +167,8 @@ TEST(Calibration, EventFactorsFromFoldsThatHoldOutADataSet) {
   const CalibrationResult by_subject = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
   ASSERT_TRUE(by_set.factors.calibrated() && by_subject.factors.calibrated());
   EXPECT_EQ(by_set.events_grouped_by, "data set");
+  EXPECT_EQ(by_set.factors.event_folds, "data set");
+  EXPECT_TRUE(by_set.factors.event_sensor.empty());  // no sensor in these folds
   EXPECT_EQ(by_subject.events_grouped_by, "subject");
   // Angles and velocities keep the subject folds (G10) either way.
   EXPECT_DOUBLE_EQ(by_set.factors.angle, by_subject.factors.angle);
