@@ -1,5 +1,6 @@
 #include "gait/model_io.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -305,6 +306,8 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
       if (!cj.contains(key)) continue;
       if (!cj[key].is_string()) r.fail(std::string("/calibration/") + key, "expected a string");
       *field = cj[key].get<std::string>();
+      const bool printable = std::all_of(field->begin(), field->end(), [](char c) { return c >= 0x20 && c < 0x7f; });
+      if (field->size() > 200 || !printable) r.fail(std::string("/calibration/") + key, "expected printable text of at most 200 characters");
     }
   }
   try {

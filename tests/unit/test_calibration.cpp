@@ -96,6 +96,10 @@ TEST(Calibration, SurvivesTheModelFileAndRefusesBadFactors) {
     EXPECT_TRUE(prior.calibration().event_folds.empty() && prior.calibration().event_sensor.empty());
     old["calibration"]["event_sensor"] = 5;
     EXPECT_THROW(model_from_json(old.dump()), ModelFormatError);
+    old["calibration"]["event_sensor"] = "IC\x1b[2J";  // a terminal escape for model-info to print
+    EXPECT_THROW(model_from_json(old.dump()), ModelFormatError);
+    old["calibration"]["event_sensor"] = std::string(201, 'x');
+    EXPECT_THROW(model_from_json(old.dump()), ModelFormatError);
   }
   EXPECT_EQ(back.calibration().folds, 5);
   EXPECT_DOUBLE_EQ(back.calibration().angle, 1.5);
