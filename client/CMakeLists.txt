@@ -6,9 +6,9 @@ add_library(gaitcast_client SHARED src/client.cpp src/convert.cpp src/client_c.c
 add_library(gaitcast::client ALIAS gaitcast_client)
 target_include_directories(gaitcast_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# services/common/clock.hpp (header only): the services' CLOCK_MONOTONIC, so received_mono_ns
+# runtime/clock.hpp (header only): the services' CLOCK_MONOTONIC, so received_mono_ns
 # compares with their publish_mono_ns.
-target_include_directories(gaitcast_client PRIVATE ${PROJECT_SOURCE_DIR}/services)
+target_include_directories(gaitcast_client PRIVATE ${PROJECT_BINARY_DIR}/layers/runtime)
 target_link_libraries(gaitcast_client PRIVATE gaitcast_dds)
 # client.hpp is C++17 (nested namespaces): a consumer's C++ gets it too (clang 14 defaults to C++14).
 target_compile_features(gaitcast_client PUBLIC cxx_std_17)

@@ -14,12 +14,17 @@ if(GAITCAST_BUILD_DDS)
 endif()
 install(TARGETS ${gaitcast_programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
-# The DDS-free core: static, with its headers under <gaitcast/gait/...> and <gaitcast/data/...>.
-install(TARGETS gaitcast_core EXPORT gaitcastCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
-foreach(part gait data)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/${part} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitcast
+# The DDS-free core: its layers (common/CMakeLists.txt), static, with their headers under
+# <gaitcast/vocabulary/...>, <gaitcast/data/...>, <gaitcast/model/...>, <gaitcast/learning/...>,
+# <gaitcast/estimation/...>; gaitcast::core links them all.
+set(gaitcast_core_layers vocabulary data model learning estimation)
+foreach(layer ${gaitcast_core_layers})
+  set_target_properties(gaitcast_${layer} PROPERTIES EXPORT_NAME ${layer})
+  install(TARGETS gaitcast_${layer} EXPORT gaitcastCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/${layer} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitcast
           COMPONENT dev FILES_MATCHING PATTERN "*.hpp")
 endforeach()
+install(TARGETS gaitcast_core EXPORT gaitcastCoreTargets COMPONENT dev)
 
 if(TARGET gaitcast_client)
   install(EXPORT gaitcastTargets NAMESPACE gaitcast:: DESTINATION ${GAITCAST_CMAKE_DIR} COMPONENT dev)

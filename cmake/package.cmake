@@ -1,7 +1,7 @@
 # `cpack -G DEB` (in the build folder): gaitcast_<version>_<arch>.deb (the runtime component:
 # services, CLI, example controllers, libgaitcast_client, the Python module, profiles, example
 # configurations, systemd units) and gaitcast-dev_<version>_<arch>.deb (headers, the CMake
-# package, libgaitcast_core.a, example sources). Installed under /usr; the shared-library
+# package, the core's static libraries, example sources). Installed under /usr; the shared-library
 # dependencies come from dpkg-shlibdeps, so every one is a Debian package.
 # cpack packages what is built (build first: cmake --build build): without this, its
 # preinstall step would build every target, tests and benchmarks included (17 min here).

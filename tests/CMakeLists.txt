@@ -29,5 +29,7 @@ add_subdirectory(bench)
 # CI's skip check (tests/ci/check_skips.py, .ci/run stage "skips") on hand-made reports.
 add_test(NAME ci_check_skips COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/test_check_skips.sh)
 set_tests_properties(ci_check_skips PROPERTIES TIMEOUT 30)
+# The core's layers depend one way only (common/CMakeLists.txt): an upward include does not build.
+add_subdirectory(ci/layering)
 add_test(NAME shellcheck COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ci/shellcheck.sh)
 set_tests_properties(shellcheck PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

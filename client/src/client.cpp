@@ -17,7 +17,7 @@
 
 #include <gaitcastPubSubTypes.h>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "convert.hpp"
 #include "dds/reader.hpp"
 #include "dds/request_reply.hpp"
@@ -76,7 +76,7 @@ Result<T> judge(const std::optional<T>& latest, bool writer_matched, std::chrono
     return r;
   }
   r.value = *latest;
-  const std::int64_t age_ns = svc::mono_ns() - latest->received_mono_ns;
+  const std::int64_t age_ns = runtime::mono_ns() - latest->received_mono_ns;
   if (age_ns > static_cast<std::int64_t>(stale_after.count()) * 1'000'000) {
     r.status = writer_matched ? Status::kStale : Status::kServiceAbsent;
     r.detail = std::string(what) + " " + std::to_string(age_ns / 1'000'000) + " ms old" +
@@ -132,13 +132,13 @@ struct Client::Impl {
           state_topic->filtered(std::string(dds::kGaitStateTopic) + "/" + o.subject, "subject_id = %0", subject_param),
           dds::StreamKind::kEstimate, [this](msg::GaitState&& s, const dds::fdds::SampleInfo&) {
             std::lock_guard<std::mutex> lock(mutex);
-            state = detail::to_state(s, svc::mono_ns());
+            state = detail::to_state(s, runtime::mono_ns());
             ++counters.states;
           });
       status_reader.emplace(*status_topic, dds::StreamKind::kStatus,
                             [this](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
                               std::lock_guard<std::mutex> lock(mutex);
-                              health[std::make_pair(std::string(s.service()), std::string(s.instance()))] = detail::to_health(s, svc::mono_ns());
+                              health[std::make_pair(std::string(s.service()), std::string(s.instance()))] = detail::to_health(s, runtime::mono_ns());
                               ++counters.statuses;
                             });
     } catch (const std::exception& e) {
@@ -168,7 +168,7 @@ struct Client::Impl {
   void on_events_sample(const msg::GaitEvents& e) {
     {
       std::lock_guard<std::mutex> lock(mutex);
-      events = detail::to_events(e, svc::mono_ns());
+      events = detail::to_events(e, runtime::mono_ns());
       ++counters.events;
       if (events_pending && has_events_callback) ++counters.events_coalesced;
       events_pending = true;
@@ -228,7 +228,7 @@ struct Client::Impl {
     rq.subject_id(options.subject);
     rq.horizons_s(horizons_s);
     rq.signal_mask(signals);
-    rq.request_mono_ns(svc::mono_ns());
+    rq.request_mono_ns(runtime::mono_ns());
     *ticket = requester->send(rq);
     if (!*ticket) {
       r.status = Status::kError;
@@ -247,7 +247,7 @@ struct Client::Impl {
     }
     r.status = detail::reply_status(reply->status());
     r.detail = reply->detail();
-    r.value = detail::to_horizon(*reply, svc::mono_ns());
+    r.value = detail::to_horizon(*reply, runtime::mono_ns());
     return r;
   }
 
@@ -364,7 +364,7 @@ Result<ServiceHealth> Client::service_health(const std::string& service, const s
     return r;
   }
   r.value = it->second;
-  const std::int64_t age_ns = svc::mono_ns() - it->second.received_mono_ns;
+  const std::int64_t age_ns = runtime::mono_ns() - it->second.received_mono_ns;
   r.status = age_ns > static_cast<std::int64_t>(impl_->options.health_stale_after.count()) * 1'000'000 ? Status::kStale
                                                                                                        : Status::kOk;
   if (r.status == Status::kStale) r.detail = "last status " + std::to_string(age_ns / 1'000'000) + " ms ago";

@@ -11,7 +11,7 @@
 
 #include <array>
 
-#include "gait/gait_types.hpp"
+#include "vocabulary/gait_types.hpp"
 
 namespace gaitcast {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "gait/gait_types.hpp"
+#include "vocabulary/gait_types.hpp"
 
 namespace gaitcast {
 

@@ -13,6 +13,6 @@ add_library(gaitcast_dds STATIC
   request_reply.cpp
 )
 # Headers are included as "dds/<name>.hpp", like the rest of common/.
-target_include_directories(gaitcast_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+gaitcast_layer_includes(gaitcast_dds dds ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_dds PUBLIC gaitcast_idl fastrtps fastcdr)
 set_target_properties(gaitcast_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)

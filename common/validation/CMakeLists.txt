@@ -23,6 +23,6 @@ add_library(gaitcast_validation STATIC
   peers/peer_validation.cpp
   peers/peer_report.cpp
 )
-target_include_directories(gaitcast_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+gaitcast_layer_includes(gaitcast_validation validation ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_validation PUBLIC gaitcast_core Threads::Threads)
 set_target_properties(gaitcast_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "data/trial_io.hpp"
-#include "gait/gait_model.hpp"
-#include "gait/training.hpp"
+#include "model/gait_model.hpp"
+#include "learning/training.hpp"
 #include "validation/statistics.hpp"
 #include "validation/trial_runner.hpp"
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "gait/gait_types.hpp"
+#include "vocabulary/gait_types.hpp"
 #include "validation/statistics.hpp"
 
 namespace gaitcast::validation {

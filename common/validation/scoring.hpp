@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "gait/predictor.hpp"
+#include "estimation/predictor.hpp"
 #include "validation/metrics.hpp"
 #include "validation/trial_truth.hpp"
 

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "data/event_sensor_sim.hpp"
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
 #include "validation/metrics.hpp"
 #include "validation/trial_truth.hpp"
 

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "data/trial_io.hpp"
-#include "gait/adaptation.hpp"
-#include "gait/training.hpp"
+#include "learning/adaptation.hpp"
+#include "learning/training.hpp"
 #include "validation/calibration.hpp"
 #include "validation/peers/peer_validation.hpp"
 #include "validation/trial_runner.hpp"

@@ -12,7 +12,7 @@ configure_file(plot_validation.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/plot_validat
 # `gaitcast query` is a DDS client: only with the services.
 if(GAITCAST_BUILD_DDS)
   target_sources(gaitcast PRIVATE cmd_query.cpp cmd_record.cpp)
-  target_link_libraries(gaitcast PRIVATE gaitcast_service_common gaitcast_record gaitcast_dds
+  target_link_libraries(gaitcast PRIVATE gaitcast_svc gaitcast_record gaitcast_dds
                                          gaitcast_runtime)
   target_compile_definitions(gaitcast PRIVATE GAITCAST_WITH_DDS=1)
 endif()

@@ -9,8 +9,8 @@
 #include "commands.hpp"
 #include "data/sha256.hpp"
 #include "data/trial_io.hpp"
-#include "gait/adaptation.hpp"
-#include "gait/model_io.hpp"
+#include "learning/adaptation.hpp"
+#include "model/model_io.hpp"
 
 namespace gaitcast::cli {
 

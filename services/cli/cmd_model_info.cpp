@@ -4,7 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 
 namespace gaitcast::cli {
 

@@ -10,10 +10,10 @@
 #include <gaitcastPubSubTypes.h>
 
 #include "commands.hpp"
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/topic_names.hpp"
-#include "gait/gait_types.hpp"
+#include "vocabulary/gait_types.hpp"
 #include "runtime/fastdds_log.hpp"
 
 namespace gaitcast::cli {
@@ -133,7 +133,7 @@ Command add_query(CLI::App& app) {
         rq.horizons_s(o->horizons);
         rq.signal_mask(parse_signals(o->signals));
         for (;;) {
-          rq.request_mono_ns(svc::mono_ns());
+          rq.request_mono_ns(runtime::mono_ns());
           const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
           auto reply = requester.call(rq, std::max(left, std::chrono::milliseconds(1)));
           if (!reply) {

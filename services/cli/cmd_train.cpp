@@ -6,8 +6,8 @@
 
 #include "commands.hpp"
 #include "data/trial_io.hpp"
-#include "gait/model_io.hpp"
-#include "gait/training.hpp"
+#include "model/model_io.hpp"
+#include "learning/training.hpp"
 #include "validation/calibration.hpp"
 
 namespace gaitcast::cli {

@@ -12,7 +12,7 @@
 #include "commands.hpp"
 #include "data/sha256.hpp"
 #include "data/trial_io.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "data/event_sensor_sim.hpp"
 #include "validation/lodo.hpp"
 #include "validation/report.hpp"

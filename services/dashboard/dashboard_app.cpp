@@ -6,8 +6,8 @@
 
 #include <httplib.h>
 
-#include "common/clock.hpp"
-#include "common/model_file.hpp"
+#include "runtime/clock.hpp"
+#include "svc/model_file.hpp"
 #include "dashboard/dashboard_page.hpp"
 #include "dds/topic_names.hpp"
 
@@ -44,35 +44,35 @@ DashboardApp::DashboardApp(const DashboardConfig& config, svc::ServiceContext& c
   limits.subject_timeout_ns = static_cast<std::int64_t>(config.subject_timeout_s * 1e9);
   store_ = std::make_unique<DashboardStore>(std::move(model), PredictorConfig{}, limits);
   chartjs_ = read_file(config.chartjs);
-  if (chartjs_.empty()) throw svc::ConfigError("config key 'dashboard.chartjs': \"" + config.chartjs + "\" is empty");
+  if (chartjs_.empty()) throw runtime::ConfigError("config key 'dashboard.chartjs': \"" + config.chartjs + "\" is empty");
 
   participant_ = dds::Participant::create(svc::participant_config(config.common, "gaitcast-dashboard"));
   // Each callback only copies the sample into the store under its mutex (reader.hpp's rule).
   state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateTopic);
   state_reader_ = std::make_unique<dds::Reader<msg::GaitStatePubSubType>>(
       *state_topic_, dds::StreamKind::kEstimate,
-      [this](msg::GaitState&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), svc::mono_ns()); });
+      [this](msg::GaitState&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), runtime::mono_ns()); });
   events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsTopic);
   events_reader_ = std::make_unique<dds::Reader<msg::GaitEventsPubSubType>>(
       *events_topic_, dds::StreamKind::kEstimate,
-      [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(std::move(e), svc::mono_ns()); });
+      [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(std::move(e), runtime::mono_ns()); });
   joint_topic_ = std::make_unique<dds::Topic<msg::JointStatePubSubType>>(participant_, dds::kJointStateTopic);
   joint_reader_ = std::make_unique<dds::Reader<msg::JointStatePubSubType>>(
       *joint_topic_, dds::StreamKind::kSensor,
-      [this](msg::JointState&& j, const dds::fdds::SampleInfo&) { store_->add(j, svc::mono_ns()); });
+      [this](msg::JointState&& j, const dds::fdds::SampleInfo&) { store_->add(j, runtime::mono_ns()); });
   sensed_topic_ = std::make_unique<dds::Topic<msg::SensedGaitEventPubSubType>>(participant_, dds::kSensedEventTopic);
   sensed_reader_ = std::make_unique<dds::Reader<msg::SensedGaitEventPubSubType>>(
       *sensed_topic_, dds::StreamKind::kEvent,
-      [this](msg::SensedGaitEvent&& e, const dds::fdds::SampleInfo&) { store_->add(e, svc::mono_ns()); });
+      [this](msg::SensedGaitEvent&& e, const dds::fdds::SampleInfo&) { store_->add(e, runtime::mono_ns()); });
   status_topic_ = std::make_unique<dds::Topic<msg::ServiceStatusPubSubType>>(participant_, dds::kServiceStatusTopic);
   status_reader_ = std::make_unique<dds::Reader<msg::ServiceStatusPubSubType>>(
       *status_topic_, dds::StreamKind::kStatus,
-      [this](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), svc::mono_ns()); });
+      [this](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), runtime::mono_ns()); });
 
   setup_http();
   port_ = config.port == 0 ? http_->bind_to_any_port(config.bind) : (http_->bind_to_port(config.bind, config.port) ? config.port : -1);
   if (port_ <= 0) {
-    throw svc::ConfigError("dashboard.bind/dashboard.port: cannot listen on " + config.bind + ":" +
+    throw runtime::ConfigError("dashboard.bind/dashboard.port: cannot listen on " + config.bind + ":" +
                            std::to_string(config.port) + " (address in use or not local)");
   }
   const bool loopback = config.bind.rfind("127.", 0) == 0 || config.bind == "::1" || config.bind == "localhost";
@@ -133,10 +133,10 @@ void DashboardApp::setup_http() {
     res.set_content(chartjs_, "application/javascript");
   });
   http_->Get("/api/subjects", [this](const httplib::Request&, httplib::Response& res) {
-    send_json(res, store_->subjects(svc::mono_ns()));
+    send_json(res, store_->subjects(runtime::mono_ns()));
   });
   http_->Get(R"(/api/subject/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
-    const nlohmann::json j = store_->subject(req.matches[1].str(), svc::mono_ns());
+    const nlohmann::json j = store_->subject(req.matches[1].str(), runtime::mono_ns());
     if (j.is_null()) {
       send_json(res, {{"error", "unknown subject"}, {"subject", req.matches[1].str()}}, 404);
     } else {
@@ -144,7 +144,7 @@ void DashboardApp::setup_http() {
     }
   });
   http_->Get("/api/services", [this](const httplib::Request&, httplib::Response& res) {
-    send_json(res, {{"services", store_->services(svc::mono_ns())}, {"refused_requests", refused_.load()},
+    send_json(res, {{"services", store_->services(runtime::mono_ns())}, {"refused_requests", refused_.load()},
                     {"events_clients", sse_clients_.load()}});
   });
   http_->Get("/events", [this](const httplib::Request&, httplib::Response& res) {
@@ -175,10 +175,10 @@ void DashboardApp::setup_http() {
 
 void DashboardApp::frame_loop() {
   const auto period_ns = static_cast<std::int64_t>(1e9 / config_.update_hz);
-  std::int64_t next = svc::mono_ns();
+  std::int64_t next = runtime::mono_ns();
   while (!stopping_) {
     // No /events client: no frame (the JSON and predictions are most of the dashboard's CPU).
-    std::string frame = sse_clients_.load() > 0 ? store_->everything(svc::mono_ns()).dump() : std::string();
+    std::string frame = sse_clients_.load() > 0 ? store_->everything(runtime::mono_ns()).dump() : std::string();
     {
       std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_ = std::move(frame);
@@ -186,7 +186,7 @@ void DashboardApp::frame_loop() {
     }
     frame_cv_.notify_all();
     next += period_ns;
-    const std::int64_t now = svc::mono_ns();
+    const std::int64_t now = runtime::mono_ns();
     if (next < now) next = now;  // behind (slow JSON): no burst to catch up
     std::unique_lock<std::mutex> lock(frame_mutex_);
     frame_cv_.wait_for(lock, std::chrono::nanoseconds(next - now), [&] { return stopping_.load(); });
@@ -195,7 +195,7 @@ void DashboardApp::frame_loop() {
 
 int DashboardApp::run() {
   while (!ctx_.stop.wait_for(std::chrono::seconds(5))) {
-    const nlohmann::json s = store_->subjects(svc::mono_ns());
+    const nlohmann::json s = store_->subjects(runtime::mono_ns());
     ctx_.log->debug("{} subject(s), {} /events client(s), {} request(s) refused", s["count"].get<int>(),
                     sse_clients_.load(), refused_.load());
   }

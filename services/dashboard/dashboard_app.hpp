@@ -14,7 +14,7 @@
 #include <gaitcast.h>
 #include <gaitcastPubSubTypes.h>
 
-#include "common/service_main.hpp"
+#include "svc/service_main.hpp"
 #include "dashboard/dashboard_config.hpp"
 #include "dashboard/dashboard_store.hpp"
 #include "dds/participant.hpp"

@@ -5,15 +5,15 @@
 
 namespace gaitcast::dashboard {
 
-void add_keys(svc::ConfigSchema& s, DashboardConfig& c) {
-  s.add_string("dashboard.model", &c.model, svc::StringRule{},
+void add_keys(runtime::ConfigSchema& s, DashboardConfig& c) {
+  s.add_string("dashboard.model", &c.model, runtime::StringRule{},
                "Gait model file, the services' own: predicted angles are computed from each GaitState; required");
-  s.add_string("dashboard.bind", &c.bind, svc::StringRule{}, "HTTP address to listen on (loopback unless set)");
+  s.add_string("dashboard.bind", &c.bind, runtime::StringRule{}, "HTTP address to listen on (loopback unless set)");
   s.add_int("dashboard.port", &c.port, 0, 65535, "port", "HTTP port; 0 = any free port (logged)");
-  s.add_string("dashboard.token_file", &c.token_file, svc::StringRule{},
+  s.add_string("dashboard.token_file", &c.token_file, runtime::StringRule{},
                "File holding the access token (first line); when a token is set every request needs ?token=T "
                "or 'Authorization: Bearer T' (else 401). Also --token T or $GAITCAST_DASHBOARD_TOKEN");
-  s.add_string("dashboard.chartjs", &c.chartjs, svc::StringRule{}, "Chart.js file served to the page (Debian libjs-chart.js)");
+  s.add_string("dashboard.chartjs", &c.chartjs, runtime::StringRule{}, "Chart.js file served to the page (Debian libjs-chart.js)");
   s.add_double("dashboard.update_hz", &c.update_hz, 10.0, 60.0, "Hz", "Server-sent event rate of /events");
   s.add_double("dashboard.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s",
                "Forget a subject after this long without any sample");
@@ -49,12 +49,12 @@ void validate(DashboardConfig& c) {
   if (!c.token_file.empty()) {
     std::ifstream in(c.token_file);
     if (!in || !std::getline(in, c.token) || c.token.empty()) {
-      throw svc::ConfigError("config key 'dashboard.token_file' = \"" + c.token_file + "\": no token in it");
+      throw runtime::ConfigError("config key 'dashboard.token_file' = \"" + c.token_file + "\": no token in it");
     }
   }
-  if (c.model.empty()) throw svc::ConfigError("config key 'dashboard.model' is required (the services' model file)");
+  if (c.model.empty()) throw runtime::ConfigError("config key 'dashboard.model' is required (the services' model file)");
   if (!std::ifstream(c.chartjs)) {
-    throw svc::ConfigError("config key 'dashboard.chartjs' = \"" + c.chartjs +
+    throw runtime::ConfigError("config key 'dashboard.chartjs' = \"" + c.chartjs +
                            "\" cannot be read (apt install libjs-chart.js)");
   }
 }

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "common/config_schema.hpp"
-#include "common/service_config.hpp"
+#include "runtime/config_schema.hpp"
+#include "svc/service_config.hpp"
 
 namespace gaitcast::dashboard {
 
@@ -24,7 +24,7 @@ struct DashboardConfig {
   int max_subjects = 64;
 };
 
-void add_keys(svc::ConfigSchema& s, DashboardConfig& c);
+void add_keys(runtime::ConfigSchema& s, DashboardConfig& c);
 /// Throws ConfigError naming the key. Reads the token file into c.token.
 void validate(DashboardConfig& c);
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "common/conversions.hpp"
-#include "gait/gait_types.hpp"
+#include "svc/conversions.hpp"
+#include "vocabulary/gait_types.hpp"
 
 namespace gaitcast::dashboard {
 

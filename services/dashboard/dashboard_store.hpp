@@ -16,8 +16,8 @@
 #include <gaitcast.h>
 #include <nlohmann/json.hpp>
 
-#include "common/model_file.hpp"
-#include "gait/predictor.hpp"
+#include "svc/model_file.hpp"
+#include "estimation/predictor.hpp"
 
 namespace gaitcast::dashboard {
 

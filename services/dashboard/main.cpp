@@ -1,5 +1,5 @@
 // gaitcast-dashboard: the live view in the browser (docs/deployment.md, "Live view").
-#include "common/service_main.hpp"
+#include "svc/service_main.hpp"
 #include "dashboard/dashboard_app.hpp"
 
 int main(int argc, char** argv) {
@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
       "gaitcast/gait_state, gait_events, joint_state, sensed_events and service_status; predicted angles come "
       "from each GaitState and the model file (--model), as the prediction service computes them. "
       "--token T (or $GAITCAST_DASHBOARD_TOKEN, or dashboard.token_file): requests without it get 401.";
-  def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::dashboard::add_keys(s, config); };
+  def.declare = [&](gaitcast::runtime::ConfigSchema& s) { gaitcast::dashboard::add_keys(s, config); };
   def.shortcuts = {
       {"--model", "dashboard.model", "Gait model file (the services')"},
       {"--bind", "dashboard.bind", "HTTP address (default 127.0.0.1)"},

@@ -9,6 +9,6 @@ add_library(gaitcast_bridge STATIC
   bridge_app.cpp
 )
 target_include_directories(gaitcast_bridge PUBLIC ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(gaitcast_bridge PUBLIC gaitcast_service_common)
+target_link_libraries(gaitcast_bridge PUBLIC gaitcast_svc)
 add_executable(gaitcast-encoder-bridge main.cpp)
 target_link_libraries(gaitcast-encoder-bridge PRIVATE gaitcast_bridge)

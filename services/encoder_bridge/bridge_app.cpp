@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/clock.hpp"
-#include "common/conversions.hpp"
+#include "runtime/clock.hpp"
+#include "svc/conversions.hpp"
 #include "dds/topic_names.hpp"
 
 namespace gaitcast::bridge {
@@ -80,8 +80,8 @@ int BridgeApp::run() {
   }
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
   const auto status_ns = static_cast<std::int64_t>(config_.common.status_period_s * 1e9);
-  const std::int64_t mono_to_wall = svc::wall_ns() - svc::mono_ns();
-  const std::int64_t t0 = svc::mono_ns() + period_ns;
+  const std::int64_t mono_to_wall = runtime::wall_ns() - runtime::mono_ns();
+  const std::int64_t t0 = runtime::mono_ns() + period_ns;
   const std::int64_t end = config_.duration_s > 0 ? t0 + static_cast<std::int64_t>(config_.duration_s * 1e9) : INT64_MAX;
   std::int64_t next_status = t0;
   msg::JointState sample;
@@ -93,10 +93,10 @@ int BridgeApp::run() {
     if (tick_due >= end) break;
     for (std::size_t slot = 0; slot < slots; ++slot) {
       const std::int64_t due = tick_due + static_cast<std::int64_t>(slot) * period_ns / static_cast<std::int64_t>(slots);
-      svc::sleep_until_mono_ns(due);
+      runtime::sleep_until_mono_ns(due);
       // Late by more than a period: the next tick is already due, so this one is not sent.
-      const bool late = svc::mono_ns() - due > period_ns;
-      watchdog_.begin(0, svc::mono_ns());
+      const bool late = runtime::mono_ns() - due > period_ns;
+      watchdog_.begin(0, runtime::mono_ns());
       for (std::size_t i = slot; i < pipelines_.size(); i += slots) {
         if (ended_[i]) continue;
         const auto produced = pipelines_[i]->produce(tick, due, mono_to_wall, sample);
@@ -110,7 +110,7 @@ int BridgeApp::run() {
           if (late) {
             ++dropped_;
           } else {
-            sample.publish_mono_ns(svc::mono_ns());
+            sample.publish_mono_ns(runtime::mono_ns());
             if (writer_->write(sample) == dds::WriteStatus::kOk) {
               ++published_;
             } else {
@@ -121,7 +121,7 @@ int BridgeApp::run() {
         // Events are sparse and reliable: sent even on a late tick, stamped when they happened.
         publish_events(i, tick, due);
       }
-      const std::int64_t now = svc::mono_ns();
+      const std::int64_t now = runtime::mono_ns();
       if (!late) latency_.add(now - due);
       if (now >= next_status) {
         publish_status(active);

@@ -13,10 +13,10 @@
 
 #include <gaitcastPubSubTypes.h>
 
-#include "common/latency_stats.hpp"
-#include "common/service_main.hpp"
-#include "common/stall_watchdog.hpp"
-#include "common/status_publisher.hpp"
+#include "runtime/latency_stats.hpp"
+#include "svc/service_main.hpp"
+#include "runtime/stall_watchdog.hpp"
+#include "svc/status_publisher.hpp"
 #include "dds/writer.hpp"
 #include "encoder_bridge/bridge_config.hpp"
 
@@ -47,8 +47,8 @@ class BridgeApp {
   msg::SensedGaitEvent event_sample_;
   std::unique_ptr<svc::StatusPublisher> status_;
   svc::ReasonCounters reasons_;  // the bridge rejects nothing; kept for the status format
-  svc::LatencyStats latency_;
-  svc::StallWatchdog watchdog_;  // slot 0: the publishing loop
+  runtime::LatencyStats latency_;
+  runtime::StallWatchdog watchdog_;  // slot 0: the publishing loop
   std::uint64_t published_ = 0, dropped_ = 0, write_failures_ = 0;
   std::uint64_t events_published_ = 0, event_write_failures_ = 0;
 };

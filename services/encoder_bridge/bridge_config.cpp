@@ -12,9 +12,9 @@
 
 namespace gaitcast::bridge {
 
-using svc::ConfigError;
+using runtime::ConfigError;
 
-void add_keys(svc::ConfigSchema& s, BridgeConfig& c) {
+void add_keys(runtime::ConfigSchema& s, BridgeConfig& c) {
   s.add_double("bridge.rate_hz", &c.rate_hz, 100.0, 500.0, "Hz", "Publish rate of every subject's joint_state");
   s.add_double("bridge.speed", &c.speed, 0.1, 20.0, "x", "Source seconds per second (velocities scale with it)");
   s.add_bool("bridge.loop", &c.loop, "Restart each source at its end (else the subject stops)");
@@ -25,17 +25,17 @@ void add_keys(svc::ConfigSchema& s, BridgeConfig& c) {
   s.add_double("bridge.cutoff_hz", &c.cutoff_hz, 1.0, 200.0, "Hz", "Cutoff of the causal differentiator (below rate_hz / 2)");
   s.add_int("bridge.stagger_slots", &c.stagger_slots, 1, 100, "slots",
             "Spread the subjects over this many instants per period (1 = all at once)");
-  svc::StringRule path;
+  runtime::StringRule path;
   path.allow_empty = false;
   s.add_string_list("replay.files", &c.replay_files, 1000, path, "Trial files to replay (.csv shared-data format, OpenSim .mot/.sto), one subject each");
-  svc::StringRule id;
+  runtime::StringRule id;
   id.max_length = dds::kMaxIdLength;
   id.allow_empty = false;
   id.id_chars = true;
   s.add_string_list("replay.subject_ids", &c.replay_subject_ids, 1000, id, "Subject ids of replay.files (empty: from the file names)");
   s.add_bool("replay.negate_knee", &c.replay_negate_knee, "OpenSim gait2354/2392 files: knee angle is negative in flexion");
   s.add_int("synthetic.subjects", &c.synthetic_subjects, 0, 1000, "subjects", "Synthetic subjects <prefix>01, <prefix>02, ...");
-  svc::StringRule prefix;
+  runtime::StringRule prefix;
   prefix.max_length = dds::kMaxIdLength - 3;
   prefix.allow_empty = false;
   prefix.id_chars = true;
@@ -43,15 +43,15 @@ void add_keys(svc::ConfigSchema& s, BridgeConfig& c) {
   s.add_uint64("synthetic.seed", &c.synthetic_seed, "Random seed of the synthetic subjects and walks");
   s.add_double("synthetic.walk_s", &c.synthetic_walk_s, 1.0, 3600.0, "s", "Length of each generated walk before it loops");
   s.add_double("synthetic.noise_deg", &c.synthetic_noise_deg, 0.0, 10.0, "deg", "Angle sensor noise (std)");
-  svc::StringRule velocity;
+  runtime::StringRule velocity;
   velocity.choices = {"differentiate", "exact"};
   s.add_string("synthetic.velocity", &c.synthetic_velocity, velocity,
                "differentiate: angles only, like an encoder; exact: also the noise-free velocities");
-  svc::StringRule events;
+  runtime::StringRule events;
   events.choices = {"none", "simulated"};
   s.add_string("events.source", &c.events_source, events,
                "Foot sensor per subject on gaitcast/sensed_events: none, or simulated from the source's recorded events");
-  svc::StringRule kinds;
+  runtime::StringRule kinds;
   kinds.allow_empty = false;
   s.add_string("events.kinds", &c.events_kinds, kinds, "Event kinds the simulated sensor reports, e.g. IC or IC,TO");
   s.add_double("events.delay_s", &c.events_delay_s, 0.0, 1.0, "s", "Simulated sensor: report latency after the event");
@@ -60,7 +60,7 @@ void add_keys(svc::ConfigSchema& s, BridgeConfig& c) {
   s.add_double("events.false_rate_hz", &c.events_false_rate_hz, 0.0, 10.0, "Hz", "Simulated sensor: false reports per second and leg");
   s.add_double("events.confidence", &c.events_confidence, 1e-3, 1.0, "", "Simulated sensor: confidence of every report");
   s.add_uint64("events.seed", &c.events_seed, "Simulated sensor: random seed");
-  svc::StringRule source_id;
+  runtime::StringRule source_id;
   source_id.max_length = dds::kMaxIdLength;
   source_id.allow_empty = false;
   source_id.id_chars = true;

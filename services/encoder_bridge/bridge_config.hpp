@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "common/config_schema.hpp"
-#include "common/service_config.hpp"
+#include "runtime/config_schema.hpp"
+#include "svc/service_config.hpp"
 #include "data/event_sensor_sim.hpp"
 #include "encoder_bridge/joint_pipeline.hpp"
 
@@ -52,8 +52,8 @@ struct BridgeConfig {
   std::string events_source_id = "sim-foot-sensor";
 };
 
-void add_keys(svc::ConfigSchema& schema, BridgeConfig& config);
-/// Cross-key checks; throws svc::ConfigError naming the key.
+void add_keys(runtime::ConfigSchema& schema, BridgeConfig& config);
+/// Cross-key checks; throws runtime::ConfigError naming the key.
 void validate(const BridgeConfig& config);
 
 /// The synthetic subjects' ids in order (prefix + 2 or 3 digits).
@@ -61,7 +61,7 @@ std::vector<std::string> synthetic_ids(const BridgeConfig& config);
 /// The foot-sensor simulation the events.* keys describe (disabled for events.source "none").
 EventSensorConfig event_sensor_config(const BridgeConfig& config);
 /// One pipeline per subject, replay files first, each with its simulated foot sensor when
-/// events.source is "simulated". Throws svc::ConfigError for unreadable files, duplicate or
+/// events.source is "simulated". Throws runtime::ConfigError for unreadable files, duplicate or
 /// over-long ids, or a source without recorded events.
 std::vector<std::unique_ptr<JointPipeline>> make_pipelines(const BridgeConfig& config);
 

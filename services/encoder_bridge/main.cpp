@@ -1,6 +1,6 @@
 // gaitcast-encoder-bridge: publishes joint angles and velocities (JointState) of one or more
 // subjects from trial replays, synthetic subjects or (see docs/encoder-driver.md) encoders.
-#include "common/service_main.hpp"
+#include "svc/service_main.hpp"
 #include "encoder_bridge/bridge_app.hpp"
 
 int main(int argc, char** argv) {
@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
       "Publishes gaitcast/joint_state (angles + velocities of six joints) for each subject at a fixed "
       "rate: trial files replayed at real time or xk, synthetic subjects, looping. Positions-only sources "
       "are differentiated causally; samples are stamped at the instant the filtered velocity describes.";
-  def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::bridge::add_keys(s, config); };
+  def.declare = [&](gaitcast::runtime::ConfigSchema& s) { gaitcast::bridge::add_keys(s, config); };
   def.shortcuts = {
       {"--rate", "bridge.rate_hz", "Publish rate, Hz"},
       {"--speed", "bridge.speed", "Replay speed factor"},

@@ -6,6 +6,6 @@ add_library(gaitcast_estimator_service STATIC
   estimator_app.cpp
 )
 target_include_directories(gaitcast_estimator_service PUBLIC ${CMAKE_SOURCE_DIR}/services)
-target_link_libraries(gaitcast_estimator_service PUBLIC gaitcast_service_common)
+target_link_libraries(gaitcast_estimator_service PUBLIC gaitcast_svc)
 add_executable(gaitcast-estimator main.cpp)
 target_link_libraries(gaitcast-estimator PRIVATE gaitcast_estimator_service)

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "dds/topic_names.hpp"
 
 namespace gaitcast::estimator {
@@ -112,7 +112,7 @@ std::shared_ptr<SubjectSlot> EstimatorApp::find_or_create(std::string_view id) {
 
 // DDS listener thread: hand-off only.
 void EstimatorApp::on_sample(msg::JointState&& sample) {
-  const std::int64_t receipt = svc::mono_ns();
+  const std::int64_t receipt = runtime::mono_ns();
   const std::string_view id(sample.subject_id().c_str(), sample.subject_id().size());
   if (id.empty()) {
     shared_.reasons.add(svc::Reason::kBadId);
@@ -224,7 +224,7 @@ void EstimatorApp::publish_status() {
   r.published = shared_.published.load();
   r.latency = shared_.latency.take();
   // G31: shedding since the last status means more offered than the workers can step.
-  const std::int64_t now = svc::mono_ns();
+  const std::int64_t now = runtime::mono_ns();
   const std::uint64_t shed = shared_.shed.load(), steps = shared_.steps.load();
   const std::uint64_t shed_period = shed - shed_seen_, steps_period = steps - steps_seen_;
   const double period_s = status_ns_ > 0 ? static_cast<double>(now - status_ns_) * 1e-9 : 0.0;
@@ -256,13 +256,13 @@ void EstimatorApp::publish_status() {
 
 int EstimatorApp::run() {
   const auto status_ns = static_cast<std::int64_t>(config_.common.status_period_s * 1e9);
-  std::int64_t next = svc::mono_ns();
+  std::int64_t next = runtime::mono_ns();
   std::int64_t next_status = next;
   watchdog_.start_monitor(config_.common.stall_timeout_s, "estimator");
   while (!ctx_.stop.stop_requested()) {
     next += shared_.period_ns;
-    svc::sleep_until_mono_ns(next);
-    const std::int64_t now = svc::mono_ns();
+    runtime::sleep_until_mono_ns(next);
+    const std::int64_t now = runtime::mono_ns();
     if (now - next > 10 * shared_.period_ns) next = now;  // suspended: do not catch up
     watchdog_.begin(0, now);
     housekeeping(now);

@@ -15,10 +15,10 @@
 
 #include <gaitcastPubSubTypes.h>
 
-#include "common/model_file.hpp"
-#include "common/service_main.hpp"
-#include "common/stall_watchdog.hpp"
-#include "common/status_publisher.hpp"
+#include "svc/model_file.hpp"
+#include "svc/service_main.hpp"
+#include "runtime/stall_watchdog.hpp"
+#include "svc/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
 #include "estimator/estimator_service_config.hpp"
@@ -30,7 +30,7 @@ namespace gaitcast::estimator {
 
 class EstimatorApp {
  public:
-  /// Loads the model and creates every DDS entity; throws svc::ConfigError / dds::DdsError.
+  /// Loads the model and creates every DDS entity; throws runtime::ConfigError / dds::DdsError.
   EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceContext& ctx);
   ~EstimatorApp();
   /// Runs until stop is requested. Returns the exit code.
@@ -53,7 +53,7 @@ class EstimatorApp {
   svc::LoadedModel model_;
   std::unique_ptr<Predictor> predictor_;
   SharedContext shared_;
-  svc::StallWatchdog watchdog_;  // slot 0: the main loop, 1..: the workers
+  runtime::StallWatchdog watchdog_;  // slot 0: the main loop, 1..: the workers
 
   std::shared_mutex subjects_mutex_;
   std::map<std::string, std::shared_ptr<SubjectSlot>, std::less<>> subjects_;

@@ -6,8 +6,8 @@
 
 namespace gaitcast::estimator {
 
-void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
-  svc::StringRule path;
+void add_keys(runtime::ConfigSchema& s, EstimatorServiceConfig& c) {
+  runtime::StringRule path;
   s.add_string("estimator.model", &c.model, path, "Gait model file (JSON from `gaitcast train`); required");
   s.add_double("estimator.rate_hz", &c.rate_hz, 10.0, 500.0, "Hz",
                "Steps per second and subject; faster inputs are decimated (mhe sample time = 1/rate)");
@@ -23,17 +23,17 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_double("estimator.gap_after_s", &c.gap_after_s, 0.001, 1.0, "s",
                "A subject silent this long gets predicted states (bridging_gap) every period");
   s.add_double("estimator.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s", "Forget a subject after this long without samples");
-  svc::StringRule id;
+  runtime::StringRule id;
   id.max_length = dds::kMaxIdLength;
   id.allow_empty = false;
   id.id_chars = true;
   s.add_string_list("shard.subjects", &c.shard_subjects, 1000, id, "Serve only these subject ids (DDS content filter); empty = all");
-  svc::StringRule pattern;
+  runtime::StringRule pattern;
   pattern.max_length = dds::kMaxIdLength;
   s.add_string("shard.pattern", &c.shard_pattern, pattern, "Serve only ids matching this SQL LIKE pattern ('%' = any, '_' = one char)");
 
   EstimatorConfig& m = c.mhe;
-  svc::StringRule formulation;
+  runtime::StringRule formulation;
   formulation.choices = {"condensed", "full"};
   s.add_string("mhe.formulation", &c.mhe_formulation, formulation, "MHE posed over the oldest state (condensed) or every state (full, paper)");
   s.add_int("mhe.window", &m.window, 1, 200, "samples", "N, samples in the window (Table II)");
@@ -92,19 +92,19 @@ void add_keys(svc::ConfigSchema& s, EstimatorServiceConfig& c) {
 }
 
 void validate(EstimatorServiceConfig& c) {
-  if (c.model.empty()) throw svc::ConfigError("config key 'estimator.model' is required (a model file from `gaitcast train`)");
+  if (c.model.empty()) throw runtime::ConfigError("config key 'estimator.model' is required (a model file from `gaitcast train`)");
   if (!c.shard_subjects.empty() && !c.shard_pattern.empty()) {
-    throw svc::ConfigError("config keys 'shard.subjects' and 'shard.pattern' are exclusive: set one");
+    throw runtime::ConfigError("config keys 'shard.subjects' and 'shard.pattern' are exclusive: set one");
   }
   for (char ch : c.shard_pattern) {
-    if (ch == '\'') throw svc::ConfigError("config key 'shard.pattern' must not contain quotes");
+    if (ch == '\'') throw runtime::ConfigError("config key 'shard.pattern' must not contain quotes");
   }
   c.mhe.formulation = parse_formulation(c.mhe_formulation);
   c.mhe.sample_time_s = 1.0 / c.rate_hz;
   try {
     gaitcast::validate(c.mhe);
   } catch (const std::invalid_argument& e) {
-    throw svc::ConfigError(std::string("config keys 'mhe.*' / 'estimator.rate_hz': ") + e.what());
+    throw runtime::ConfigError(std::string("config keys 'mhe.*' / 'estimator.rate_hz': ") + e.what());
   }
 }
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "common/config_schema.hpp"
-#include "common/service_config.hpp"
-#include "gait/estimator_config.hpp"
+#include "runtime/config_schema.hpp"
+#include "svc/service_config.hpp"
+#include "estimation/estimator_config.hpp"
 
 namespace gaitcast::estimator {
 
@@ -44,8 +44,8 @@ struct EstimatorServiceConfig {
   std::string mhe_formulation = "condensed";
 };
 
-void add_keys(svc::ConfigSchema& schema, EstimatorServiceConfig& config);
-/// Cross-key checks (including the core's validate()); throws svc::ConfigError.
+void add_keys(runtime::ConfigSchema& schema, EstimatorServiceConfig& config);
+/// Cross-key checks (including the core's validate()); throws runtime::ConfigError.
 void validate(EstimatorServiceConfig& config);
 /// The content-filter expression for the shard ("" = every subject).
 std::string shard_filter(const EstimatorServiceConfig& config);

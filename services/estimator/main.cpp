@@ -1,5 +1,5 @@
 // gaitcast-estimator: the moving horizon estimator (paper §IV-B) as a DDS service.
-#include "common/service_main.hpp"
+#include "svc/service_main.hpp"
 #include "estimator/estimator_app.hpp"
 
 int main(int argc, char** argv) {
@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
       "Subscribes to gaitcast/joint_state, runs one moving horizon estimator per subject (created on its "
       "first sample) on a worker pool, and publishes gaitcast/gait_state every step. Bad samples are "
       "rejected and counted by reason in gaitcast/service_status; gaps are bridged by prediction.";
-  def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::estimator::add_keys(s, config); };
+  def.declare = [&](gaitcast::runtime::ConfigSchema& s) { gaitcast::estimator::add_keys(s, config); };
   def.shortcuts = {
       {"--model", "estimator.model", "Gait model file"},
       {"--rate", "estimator.rate_hz", "Estimator steps per second and subject"},

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "common/clock.hpp"
-#include "gait/arrival_cost.hpp"
+#include "runtime/clock.hpp"
+#include "estimation/arrival_cost.hpp"
 
 namespace gaitcast::estimator {
 
@@ -158,9 +158,9 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
   next_due_ns_ = (!have_due_ || stamp - next_due_ns_ >= period) ? stamp + period : next_due_ns_ + period;
   have_due_ = true;
 
-  const std::int64_t t0 = svc::mono_ns();
+  const std::int64_t t0 = runtime::mono_ns();
   const SampleVerdict verdict = estimator_->step(input_.velocity);
-  const std::int64_t compute_ns = svc::mono_ns() - t0;
+  const std::int64_t compute_ns = runtime::mono_ns() - t0;
   stepped_ = true;
   shared_.steps.fetch_add(1, std::memory_order_relaxed);
   switch (verdict) {
@@ -344,7 +344,7 @@ void SubjectSlot::publish(const GaitEstimate& est, const Vector6& angle, std::ui
   svc::StateMeta meta = meta_in;
   meta.seq = ++state_seq_;
   svc::to_msg(est, angle, angle_valid, meta, out_);
-  const std::int64_t now = svc::mono_ns();
+  const std::int64_t now = runtime::mono_ns();
   out_.publish_mono_ns(now);
   if (shared_.publish(out_)) {
     shared_.published.fetch_add(1, std::memory_order_relaxed);

@@ -27,11 +27,11 @@
 
 #include <gaitcast.h>
 
-#include "common/conversions.hpp"
-#include "common/latency_stats.hpp"
-#include "common/reject_reason.hpp"
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
+#include "svc/conversions.hpp"
+#include "runtime/latency_stats.hpp"
+#include "svc/reject_reason.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
 
 namespace gaitcast::estimator {
 
@@ -51,7 +51,7 @@ struct SharedContext {
   /// Writes a GaitState (thread-safe); false when the write failed.
   std::function<bool(const msg::GaitState&)> publish;
   svc::ReasonCounters reasons;
-  svc::LatencyStats latency;
+  runtime::LatencyStats latency;
   std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
       publish_failures{0}, reinitializations{0}, internal_errors{0}, half_cycle_jumps{0}, events_used{0};
   /// G31: due samples not stepped because a newer one of the subject was waiting (also in

@@ -2,14 +2,14 @@
 
 #include <stdexcept>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 
 namespace gaitcast::estimator {
 
-WorkerPool::WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot,
+WorkerPool::WorkerPool(int threads, std::size_t capacity, runtime::StallWatchdog& watchdog, int first_slot,
                        double max_steps_per_s)
     : ring_(capacity), budget_(max_steps_per_s), watchdog_(watchdog) {
-  if (threads < 1 || first_slot + threads > svc::StallWatchdog::kMaxThreads) {
+  if (threads < 1 || first_slot + threads > runtime::StallWatchdog::kMaxThreads) {
     throw std::invalid_argument("WorkerPool: 1..63 threads");
   }
   for (int i = 0; i < threads; ++i) threads_.emplace_back([this, slot = first_slot + i] { run(slot); });
@@ -46,10 +46,10 @@ void WorkerPool::run(int watchdog_slot) {
     // Over budget: wait for this turn's instant. The subject's samples arriving meanwhile
     // supersede the queued ones, so the step is still on its newest (G31).
     if (!budget_.unlimited()) {
-      const std::int64_t start = budget_.book(svc::mono_ns());
-      if (start > svc::mono_ns()) svc::sleep_until_mono_ns(start);
+      const std::int64_t start = budget_.book(runtime::mono_ns());
+      if (start > runtime::mono_ns()) runtime::sleep_until_mono_ns(start);
     }
-    watchdog_.begin(watchdog_slot, svc::mono_ns());
+    watchdog_.begin(watchdog_slot, runtime::mono_ns());
     const bool more = slot->drain(others_waiting);
     watchdog_.end(watchdog_slot);
     // Its turn is over: behind every subject already waiting (G31).

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/stall_watchdog.hpp"
+#include "runtime/stall_watchdog.hpp"
 #include "estimator/ready_ring.hpp"
 #include "estimator/step_budget.hpp"
 #include "estimator/subject_slot.hpp"
@@ -26,7 +26,7 @@ class WorkerPool {
  public:
   /// `threads` >= 1; `capacity` = the most slots that can be waiting at once. Worker i reports
   /// to watchdog slot first_slot + i. `max_steps_per_s` > 0 paces the turns (StepBudget).
-  WorkerPool(int threads, std::size_t capacity, svc::StallWatchdog& watchdog, int first_slot,
+  WorkerPool(int threads, std::size_t capacity, runtime::StallWatchdog& watchdog, int first_slot,
              double max_steps_per_s = 0.0);
   /// Lets queued work finish, then joins the threads.
   ~WorkerPool();
@@ -45,7 +45,7 @@ class WorkerPool {
   ReadyRing ring_;
   StepBudget budget_;
   bool stopping_ = false;
-  svc::StallWatchdog& watchdog_;
+  runtime::StallWatchdog& watchdog_;
   std::vector<std::thread> threads_;
 };
 

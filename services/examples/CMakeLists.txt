@@ -5,7 +5,7 @@ target_link_libraries(gaitcast-controller-example PRIVATE gaitcast::client gaitc
 add_executable(gaitcast-controller-example-c controller_example.c)
 target_link_libraries(gaitcast-controller-example-c PRIVATE gaitcast::client)
 add_executable(gaitcast-demo-logger demo_logger.cpp)
-target_link_libraries(gaitcast-demo-logger PRIVATE gaitcast_service_common CLI11::CLI11)
+target_link_libraries(gaitcast-demo-logger PRIVATE gaitcast_svc CLI11::CLI11)
 # Installed next to libgaitcast_client (cmake/install.cmake).
 set_target_properties(gaitcast-controller-example gaitcast-controller-example-c PROPERTIES
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -34,7 +34,7 @@
 #include <CLI/CLI.hpp>
 #include <gaitcastPubSubTypes.h>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "dds/reader.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/topic_names.hpp"
@@ -246,7 +246,7 @@ int run(int argc, char** argv) {
     dds::Reader<msg::GaitEventsPubSubType> events(
         events_topic.filtered(std::string(dds::kGaitEventsTopic) + "/" + subject, "subject_id = %0", {"'" + subject + "'"}),
         dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
-          if (logging) event_log.push({e, svc::mono_ns()});
+          if (logging) event_log.push({e, runtime::mono_ns()});
           latest.put(std::move(e));
         });
 
@@ -260,14 +260,14 @@ int run(int argc, char** argv) {
       state_reader.emplace(
           state_topic->filtered(std::string(dds::kGaitStateTopic) + "/" + subject, "subject_id = %0", {"'" + subject + "'"}),
           dds::StreamKind::kEstimate,
-          [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) { state_log.push({std::move(s), svc::mono_ns()}); });
+          [&](msg::GaitState&& s, const dds::fdds::SampleInfo&) { state_log.push({std::move(s), runtime::mono_ns()}); });
     }
     if (log_joints) {
       joint_topic.emplace(participant, dds::kJointStateTopic);
       joint_reader.emplace(
           joint_topic->filtered(std::string(dds::kJointStateTopic) + "/" + subject, "subject_id = %0", {"'" + subject + "'"}),
           dds::StreamKind::kSensor,
-          [&](msg::JointState&& j, const dds::fdds::SampleInfo&) { joint_log.push({std::move(j), svc::mono_ns()}); });
+          [&](msg::JointState&& j, const dds::fdds::SampleInfo&) { joint_log.push({std::move(j), runtime::mono_ns()}); });
     }
     auto drain_logs = [&] {
       while (auto a = event_log.try_pop()) {
@@ -294,12 +294,12 @@ int run(int argc, char** argv) {
     if (!quiet) std::printf("controller: subject %s, client %s, domain %d, ready\n", subject.c_str(), client_id.c_str(), domain);
     std::fflush(stdout);
 
-    const std::int64_t end = svc::mono_ns() + static_cast<std::int64_t>(duration_s * 1e9);
-    std::int64_t next_query = svc::mono_ns(), next_print = 0, next_reply_print = 0;
-    while (!stop.stop_requested() && svc::mono_ns() < end) {
+    const std::int64_t end = runtime::mono_ns() + static_cast<std::int64_t>(duration_s * 1e9);
+    std::int64_t next_query = runtime::mono_ns(), next_print = 0, next_reply_print = 0;
+    while (!stop.stop_requested() && runtime::mono_ns() < end) {
       // Control loop (here 100 Hz): use the newest events if any arrived.
       if (auto ev = latest.take()) {
-        const std::int64_t now = svc::mono_ns();
+        const std::int64_t now = runtime::mono_ns();
         if (ev->locked() || ev->bridging_gap()) {
           ++locked_events;
           if (!quiet && now >= next_print) {
@@ -315,15 +315,15 @@ int run(int argc, char** argv) {
           }
         }
       }
-      if (svc::mono_ns() >= next_query) {
+      if (runtime::mono_ns() >= next_query) {
         msg::HorizonRequest rq;
         rq.subject_id(subject);
         rq.horizons_s(horizons);
         rq.signal_mask(msg::SIGNAL_ANGLE | msg::SIGNAL_VELOCITY);
-        rq.request_mono_ns(svc::mono_ns());
+        rq.request_mono_ns(runtime::mono_ns());
         next_query = rq.request_mono_ns() + static_cast<std::int64_t>(query_period_s * 1e9);
         auto reply = horizons_client.call(rq, std::chrono::milliseconds(500));
-        const std::int64_t recv = svc::mono_ns();
+        const std::int64_t recv = runtime::mono_ns();
         if (reply && reply->status() == msg::REPLY_OK) {
           ++ok_replies;
           if (logging) log_reply(replies_csv->get(), *reply, recv);

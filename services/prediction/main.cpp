@@ -1,5 +1,5 @@
 // gaitcast-prediction: gait events for every estimate and horizon queries (paper §IV-C).
-#include "common/service_main.hpp"
+#include "svc/service_main.hpp"
 #include "prediction/prediction_app.hpp"
 
 int main(int argc, char** argv) {
@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
       "Subscribes to gaitcast/gait_state, publishes gaitcast/gait_events (time to the next IC/FF/HO/TO of "
       "each leg, with std) for every state, and answers gaitcast/horizon/request with joint angle, velocity, "
       "acceleration and jerk predictions, or says that the estimate is stale / not there yet.";
-  def.declare = [&](gaitcast::svc::ConfigSchema& s) { gaitcast::prediction::add_keys(s, config); };
+  def.declare = [&](gaitcast::runtime::ConfigSchema& s) { gaitcast::prediction::add_keys(s, config); };
   def.shortcuts = {
       {"--model", "prediction.model", "Gait model file (the estimator's)"},
       {"--max-age", "prediction.max_age_s", "Staleness limit, s"},

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "common/clock.hpp"
-#include "common/conversions.hpp"
+#include "runtime/clock.hpp"
+#include "svc/conversions.hpp"
 #include "dds/topic_names.hpp"
 
 namespace gaitcast::prediction {
@@ -44,7 +44,7 @@ PredictionApp::PredictionApp(const PredictionConfig& config, svc::ServiceContext
       *state_topic_, dds::StreamKind::kEstimate, [this](msg::GaitState&& s, const dds::fdds::SampleInfo& info) {
         // Moved, never default-constructed: fastddsgen's default constructors register every
         // TypeObject of the IDL (tens of microseconds), its copy/move constructors do not.
-        states_.push(StateItem{std::move(s), svc::mono_ns(), info.sample_identity.writer_guid()});
+        states_.push(StateItem{std::move(s), runtime::mono_ns(), info.sample_identity.writer_guid()});
       });
   const int instances = state_reader_->get().get_qos().resource_limits().max_instances;
   if (instances > 0 && instances < config_.max_subjects) {
@@ -70,21 +70,21 @@ PredictionApp::~PredictionApp() {
 void PredictionApp::state_loop() {
   const auto timeout_ns = static_cast<std::int64_t>(config_.subject_timeout_s * 1e9);
   const auto max_age_ns = static_cast<std::int64_t>(config_.max_age_s * 1e9);
-  std::int64_t next_expiry = svc::mono_ns() + 1'000'000'000;
+  std::int64_t next_expiry = runtime::mono_ns() + 1'000'000'000;
   for (;;) {
     auto item = states_.pop_for(std::chrono::milliseconds(100));
-    if (item && svc::mono_ns() - item->receipt_ns > max_age_ns) {
+    if (item && runtime::mono_ns() - item->receipt_ns > max_age_ns) {
       // G31: behind by more than a reply may be (estimate_stale): events from it would be old
       // data served as fresh. Dropping it is what lets the queue catch up.
       ++stale_dropped_;
     } else if (item) {
-      watchdog_.begin(1, svc::mono_ns());
+      watchdog_.begin(1, runtime::mono_ns());
       handle_state(*item);
       watchdog_.end(1);
     } else if (states_.closed()) {
       return;
     }
-    const std::int64_t now = svc::mono_ns();
+    const std::int64_t now = runtime::mono_ns();
     if (now < next_expiry) continue;
     next_expiry = now + 1'000'000'000;
     for (const auto& id : store_.expire(now - timeout_ns)) {
@@ -153,7 +153,7 @@ void PredictionApp::handle_state(StateItem& item) {
   } else {
     svc::clear_events(events_msg_);
   }
-  const std::int64_t now = svc::mono_ns();
+  const std::int64_t now = runtime::mono_ns();
   events_msg_.publish_mono_ns(now);
   if (events_writer_->write(events_msg_) == dds::WriteStatus::kOk) {
     ++events_published_;
@@ -178,8 +178,8 @@ void PredictionApp::request_loop(int watchdog_slot) {
       if (requests_.closed()) return;
       continue;
     }
-    watchdog_.begin(watchdog_slot, svc::mono_ns());
-    if (!handler.answer(in->request, svc::mono_ns(), reply)) {
+    watchdog_.begin(watchdog_slot, runtime::mono_ns());
+    if (!handler.answer(in->request, runtime::mono_ns(), reply)) {
       ++bad_requests_;
       reasons_.add(svc::Reason::kBadRequest);
     }
@@ -204,7 +204,7 @@ void PredictionApp::publish_status() {
   reader_oob_ = oob;
   reader_malformed_ = bad;
   reader_rejected_ = sc.rejected + rc.rejected;
-  const std::int64_t now = svc::mono_ns();
+  const std::int64_t now = runtime::mono_ns();
   const auto counts = store_.counts(now, static_cast<std::int64_t>(config_.max_age_s * 1e9));
   svc::StatusReport r;
   r.subjects = counts.subjects;
@@ -228,7 +228,7 @@ int PredictionApp::run() {
   watchdog_.start_monitor(config_.common.stall_timeout_s, "prediction");
   publish_status();
   while (!ctx_.stop.wait_for(period)) {
-    watchdog_.begin(0, svc::mono_ns());
+    watchdog_.begin(0, runtime::mono_ns());
     publish_status();
     watchdog_.end(0);
   }

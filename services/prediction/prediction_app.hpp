@@ -15,12 +15,12 @@
 
 #include <gaitcastPubSubTypes.h>
 
-#include "common/latency_stats.hpp"
-#include "common/model_file.hpp"
-#include "common/reject_reason.hpp"
-#include "common/service_main.hpp"
-#include "common/stall_watchdog.hpp"
-#include "common/status_publisher.hpp"
+#include "runtime/latency_stats.hpp"
+#include "svc/model_file.hpp"
+#include "svc/reject_reason.hpp"
+#include "svc/service_main.hpp"
+#include "runtime/stall_watchdog.hpp"
+#include "svc/status_publisher.hpp"
 #include "dds/request_reply.hpp"
 #include "prediction/prediction_config.hpp"
 #include "prediction/request_handler.hpp"
@@ -61,8 +61,8 @@ class PredictionApp {
   Predictor predictor_;
   SubjectStore store_;
   svc::ReasonCounters reasons_;
-  svc::LatencyStats latency_;
-  svc::StallWatchdog watchdog_;  // slot 0: main loop, 1: state thread, 2..: request workers
+  runtime::LatencyStats latency_;
+  runtime::StallWatchdog watchdog_;  // slot 0: main loop, 1: state thread, 2..: request workers
   runtime::RateLimitedLog mismatch_log_, reject_log_;
   runtime::BoundedQueue<StateItem> states_;
   runtime::BoundedQueue<Replier::Incoming> requests_;

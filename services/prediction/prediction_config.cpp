@@ -2,14 +2,14 @@
 
 namespace gaitcast::prediction {
 
-void add_keys(svc::ConfigSchema& s, PredictionConfig& c) {
-  s.add_string("prediction.model", &c.model, svc::StringRule{}, "Gait model file, the same as the estimator's; required");
+void add_keys(runtime::ConfigSchema& s, PredictionConfig& c) {
+  s.add_string("prediction.model", &c.model, runtime::StringRule{}, "Gait model file, the same as the estimator's; required");
   s.add_double("prediction.max_age_s", &c.max_age_s, 0.01, 60.0, "s",
                "Estimates older than this are stale: replies say so and carry no predictions");
   s.add_double("prediction.max_horizon_s", &c.max_horizon_s, 0.0, 10.0, "s", "Longest horizon answered (longer: bad request)");
   s.add_int("prediction.max_subjects", &c.max_subjects, 1, 4096, "subjects", "Subjects kept at once");
   s.add_double("prediction.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s", "Forget a subject after this long without estimates");
-  svc::StringRule rule;
+  runtime::StringRule rule;
   rule.choices = {"grace", "next-cycle"};
   s.add_string("prediction.event_rule", &c.event_rule, rule, "Time-to-event rule: eq. (36) (next-cycle) or with a grace period");
   s.add_double("prediction.event_grace", &c.event_grace, 0.0, 0.49, "cycles", "Grace period of the grace rule");
@@ -18,7 +18,7 @@ void add_keys(svc::ConfigSchema& s, PredictionConfig& c) {
 }
 
 void validate(const PredictionConfig& c) {
-  if (c.model.empty()) throw svc::ConfigError("config key 'prediction.model' is required (the estimator's model file)");
+  if (c.model.empty()) throw runtime::ConfigError("config key 'prediction.model' is required (the estimator's model file)");
 }
 
 PredictorConfig predictor_config(const PredictionConfig& c) {

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "common/config_schema.hpp"
-#include "common/service_config.hpp"
-#include "gait/predictor.hpp"
+#include "runtime/config_schema.hpp"
+#include "svc/service_config.hpp"
+#include "estimation/predictor.hpp"
 
 namespace gaitcast::prediction {
 
@@ -25,7 +25,7 @@ struct PredictionConfig {
   int queue_depth = 1024;       ///< queued states / requests before the oldest is dropped
 };
 
-void add_keys(svc::ConfigSchema& schema, PredictionConfig& config);
+void add_keys(runtime::ConfigSchema& schema, PredictionConfig& config);
 void validate(const PredictionConfig& config);
 PredictorConfig predictor_config(const PredictionConfig& config);
 

@@ -18,8 +18,8 @@
 
 #include <gaitcast.h>
 
-#include "gait/predictor.hpp"
-#include "common/conversions.hpp"
+#include "estimation/predictor.hpp"
+#include "svc/conversions.hpp"
 #include "prediction/subject_store.hpp"
 
 namespace gaitcast::prediction {

@@ -15,7 +15,7 @@
 
 #include <gaitcast.h>
 
-#include "gait/gait_estimate.hpp"
+#include "estimation/gait_estimate.hpp"
 
 namespace gaitcast::prediction {
 

@@ -5,5 +5,5 @@ target_link_libraries(gaitcast-bench PRIVATE gaitcast_core benchmark::benchmark)
 if(GAITCAST_BUILD_DDS)
   # Latency and capacity of the three services (docs/services.md; driven by service_bench.py).
   add_executable(gaitcast-service-probe service_probe.cpp)
-  target_link_libraries(gaitcast-service-probe PRIVATE gaitcast_service_common CLI11::CLI11)
+  target_link_libraries(gaitcast-service-probe PRIVATE gaitcast_svc CLI11::CLI11)
 endif()

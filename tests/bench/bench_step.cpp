@@ -12,9 +12,9 @@
 
 #include "data/causal_differentiator.hpp"
 #include "data/synth.hpp"
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
-#include "gait/training.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
+#include "learning/training.hpp"
 
 namespace gaitcast {
 namespace {

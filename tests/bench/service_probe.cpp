@@ -27,8 +27,8 @@
 #include <gaitcastPubSubTypes.h>
 #include <nlohmann/json.hpp>
 
-#include "common/clock.hpp"
-#include "common/status_publisher.hpp"
+#include "runtime/clock.hpp"
+#include "svc/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/topic_names.hpp"
 #include "runtime/fastdds_log.hpp"
@@ -77,7 +77,7 @@ int run(int argc, char** argv) {
   std::map<std::string, SubjectStats> subjects;
   std::vector<std::int64_t> e2e, state_latency;
   std::map<std::string, nlohmann::json> statuses, first_statuses, series;
-  const std::int64_t probe_start_ns = svc::mono_ns();
+  const std::int64_t probe_start_ns = runtime::mono_ns();
   std::atomic<bool> measuring{false};
   const auto period_ns = static_cast<std::int64_t>(period_ms * 1e6);
   {
@@ -119,7 +119,7 @@ int run(int argc, char** argv) {
           });
     }
     dds::Reader<msg::GaitEventsPubSubType> events_reader(ev, dds::StreamKind::kEstimate, [&](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) {
-      const std::int64_t now = svc::mono_ns();
+      const std::int64_t now = runtime::mono_ns();
       if (!measuring || e.subject_id().to_string().rfind(prefix, 0) != 0) return;
       std::lock_guard<std::mutex> lock(mutex);
       SubjectStats& sub = subjects[e.subject_id().to_string()];
@@ -157,7 +157,7 @@ int run(int argc, char** argv) {
     {
       // A subject's estimate ages until the window's end too.
       std::lock_guard<std::mutex> lock(mutex);
-      const std::int64_t end = svc::mono_ns();
+      const std::int64_t end = runtime::mono_ns();
       for (auto& [id, sub] : subjects) {
         if (sub.last_event_joint_ns != 0) sub.max_age_ns = std::max(sub.max_age_ns, end - sub.last_event_joint_ns);
       }

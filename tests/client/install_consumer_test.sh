@@ -22,7 +22,7 @@ ms() { echo $(( ($(date +%s%N) - t0) / 1000000 )); }
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" 2>&1 || { cat "$work/install.log"; exit 1; }
 pydir="$(dirname "$(find "$prefix" -name gaitcast_client.py | head -n 1)")"
-for f in include/gaitcast/client.hpp include/gaitcast/client.h include/gaitcast/gait/estimator.hpp \
+for f in include/gaitcast/client.hpp include/gaitcast/client.h include/gaitcast/estimation/estimator.hpp \
          bin/gaitcast-estimator bin/gaitcast-prediction bin/gaitcast-encoder-bridge bin/gaitcast-controller-example \
          share/gaitcast/profiles/local.xml lib/systemd/system/gaitcast-estimator.service; do
   [ -e "$prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }

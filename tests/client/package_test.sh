@@ -35,7 +35,7 @@ for f in ./usr/bin/gaitcast ./usr/bin/gaitcast-estimator ./usr/bin/gaitcast-pred
   grep -qxF "$f" "$work/runtime.files" || { echo "FAIL: $f not in gaitcast"; exit 1; }
 done
 for f in ./usr/include/gaitcast/client.hpp ./usr/include/gaitcast/client.h ./usr/lib/cmake/gaitcast/gaitcastConfig.cmake \
-         ./usr/lib/libgaitcast_core.a ./usr/include/gaitcast/gait/estimator.hpp; do
+         ./usr/lib/libgaitcast_estimation.a ./usr/include/gaitcast/estimation/estimator.hpp; do
   grep -qxF "$f" "$work/dev.files" || { echo "FAIL: $f not in gaitcast-dev"; exit 1; }
 done
 mkdir "$work/root"

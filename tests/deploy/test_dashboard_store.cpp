@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "common/conversions.hpp"
+#include "svc/conversions.hpp"
 #include "dashboard/dashboard_store.hpp"
 #include "model_fixture.hpp"
 

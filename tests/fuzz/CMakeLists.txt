@@ -32,7 +32,7 @@ gaitcast_add_fuzzer(opensim)
 gaitcast_add_fuzzer(events_csv)
 gaitcast_add_fuzzer(model_json)
 gaitcast_add_fuzzer(estimator_step)
-# The services' configuration and DDS payload conversions (services/common, prediction).
+# The services' configuration and DDS payload conversions (services/svc, prediction).
 if(GAITCAST_BUILD_DDS AND TARGET gaitcast_prediction_service)
   gaitcast_add_fuzzer(service_config LIBS gaitcast_estimator_service gaitcast_prediction_service gaitcast_bridge)
   gaitcast_add_fuzzer(msg_conversions LIBS gaitcast_prediction_service)

@@ -20,9 +20,9 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "gait/estimator.hpp"
-#include "gait/model_io.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "model/model_io.hpp"
+#include "estimation/predictor.hpp"
 
 namespace {
 

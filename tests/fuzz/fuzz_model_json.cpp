@@ -9,9 +9,9 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "gait/estimator.hpp"
-#include "gait/model_io.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "model/model_io.hpp"
+#include "estimation/predictor.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace gaitcast;

@@ -24,12 +24,12 @@
 
 #include <gaitcastPubSubTypes.h>
 
-#include "common/conversions.hpp"
+#include "svc/conversions.hpp"
 #include "dds/message_bounds.hpp"
 #include "dds/topic.hpp"
 #include "fuzz_support.hpp"
-#include "gait/estimator.hpp"
-#include "gait/model_io.hpp"
+#include "estimation/estimator.hpp"
+#include "model/model_io.hpp"
 #include "prediction/request_handler.hpp"
 #include "prediction/subject_store.hpp"
 

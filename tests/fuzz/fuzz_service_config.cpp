@@ -2,7 +2,7 @@
 // common keys plus one service's keys ((byte 0 & 127) % 3: estimator, prediction, encoder-bridge), then
 // either a config file (the rest of the input, read by ConfigSchema::apply_file) or, when
 // byte 0 >= 128, command-line overrides (one KEY=VALUE per line, ConfigSchema::apply_override),
-// then the service's cross-key validate(). service_main() turns svc::ConfigError into exit
+// then the service's cross-key validate(). service_main() turns runtime::ConfigError into exit
 // code 2 with the message; any other exception escapes it, so anything else is a bug here.
 #include <sys/mman.h>
 #include <unistd.h>
@@ -12,8 +12,8 @@
 #include <string>
 #include <string_view>
 
-#include "common/config_schema.hpp"
-#include "common/service_config.hpp"
+#include "runtime/config_schema.hpp"
+#include "svc/service_config.hpp"
 #include "encoder_bridge/bridge_config.hpp"
 #include "estimator/estimator_service_config.hpp"
 #include "fuzz_support.hpp"
@@ -32,7 +32,7 @@ std::string as_file(std::string_view text) {
   return "/proc/self/fd/" + std::to_string(fd);
 }
 
-void apply(svc::ConfigSchema& schema, bool overrides, std::string_view text) {
+void apply(runtime::ConfigSchema& schema, bool overrides, std::string_view text) {
   if (!overrides) {
     schema.apply_file(as_file(text));
     return;
@@ -48,7 +48,7 @@ void apply(svc::ConfigSchema& schema, bool overrides, std::string_view text) {
 }
 
 void load(int service, bool overrides, std::string_view text) {
-  svc::ConfigSchema schema;
+  runtime::ConfigSchema schema;
   switch (service) {
     case 0: {
       estimator::EstimatorServiceConfig c;
@@ -92,7 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     load((data[0] & 0x7f) % 3, data[0] >= 128, text);
     fuzz::note("configuration accepted");
-  } catch (const svc::ConfigError& e) {
+  } catch (const runtime::ConfigError& e) {
     GAITCAST_FUZZ_CHECK(*e.what() != '\0', "empty configuration error");
     fuzz::note(e.what());
     return 0;

@@ -36,8 +36,8 @@
 #include <gaitcastPubSubTypes.h>
 #include <nlohmann/json.hpp>
 
-#include "common/clock.hpp"
-#include "common/status_publisher.hpp"
+#include "runtime/clock.hpp"
+#include "svc/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/request_reply.hpp"
 #include "dds/topic_names.hpp"
@@ -128,9 +128,9 @@ class StallProbe {
     if (pinned && fifo) ++realtime_threads_;
     const timespec one_ms{0, 1'000'000};
     while (!stop_) {
-      const std::int64_t before = svc::mono_ns();
+      const std::int64_t before = runtime::mono_ns();
       nanosleep(&one_ms, nullptr);
-      const std::int64_t after = svc::mono_ns();
+      const std::int64_t after = runtime::mono_ns();
       const std::int64_t late = after - before - 1'000'000;
       if (late > threshold_ns_) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -312,7 +312,7 @@ int run(int argc, char** argv) {
         int k = c;  // clients start on different subjects
         while (!stop) {
           request.subject_id(subject_name(k++ % subjects));
-          request.request_mono_ns(svc::mono_ns());
+          request.request_mono_ns(runtime::mono_ns());
           const bool counted = measuring;
           const auto ticket = requester.send(request);
           std::optional<msg::HorizonReply> reply;
@@ -324,7 +324,7 @@ int run(int argc, char** argv) {
             } else if (!reply) {
               ++cs.timeouts;
             } else {
-              cs.rtt.push_back(svc::mono_ns() - reply->request_mono_ns());
+              cs.rtt.push_back(runtime::mono_ns() - reply->request_mono_ns());
               if (reply->status() == msg::REPLY_OK) {
                 ++cs.ok;
               } else if (reply->status() == msg::REPLY_ESTIMATE_STALE) {
@@ -345,7 +345,7 @@ int run(int argc, char** argv) {
       });
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
-    measure_start_ns = svc::mono_ns();
+    measure_start_ns = runtime::mono_ns();
     measuring = true;
     std::this_thread::sleep_for(std::chrono::duration<double>(duration));
     measuring = false;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <thread>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "dds/topic_names.hpp"
 #include "encoder_bridge/bridge_config.hpp"
 #include "encoder_bridge/synthetic_source.hpp"
@@ -32,7 +32,7 @@ JointInjector::JointInjector(const dds::ParticipantPtr& participant, const std::
     : topic_(participant, dds::kJointStateTopic),
       writer_(topic_, dds::StreamKind::kSensor),
       subject_(subject),
-      t0_ns_(svc::mono_ns()) {
+      t0_ns_(runtime::mono_ns()) {
   const bridge::BridgeConfig c;
   SynthConfig w = walk;
   w.rate_hz = 100.0;  // one reading per period_ns()
@@ -59,14 +59,14 @@ msg::JointState JointInjector::next() {
     if (produced == bridge::JointPipeline::Produced::kSample) break;
   }
   js.subject_id(subject_);
-  js.publish_mono_ns(svc::mono_ns());
+  js.publish_mono_ns(runtime::mono_ns());
   last_ = js;
   return js;
 }
 
 void JointInjector::publish(const msg::JointState& sample) {
   msg::JointState copy = sample;
-  copy.publish_mono_ns(svc::mono_ns());
+  copy.publish_mono_ns(runtime::mono_ns());
   writer_.write(copy);
 }
 

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "common/conversions.hpp"
+#include "svc/conversions.hpp"
 #include "dds/topic_names.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 
 namespace gaitcast::system_test {
 

@@ -23,8 +23,8 @@
 #include "dds/reader.hpp"
 #include "dds/request_reply.hpp"
 #include "encoder_bridge/bridge_config.hpp"
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
 #include "process.hpp"
 
 namespace gaitcast::system_test {

@@ -8,7 +8,7 @@
 #include <map>
 #include <memory>
 
-#include "common/config_schema.hpp"
+#include "runtime/config_schema.hpp"
 #include "data/synth.hpp"
 #include "data/trial_io.hpp"
 #include "encoder_bridge/bridge_config.hpp"
@@ -125,11 +125,11 @@ TEST(BridgeFootSensor, TheConfigGivesEverySubjectASensorAndRefusesBadKeysByName)
   try {
     validate(c);
     FAIL() << "unknown kind accepted";
-  } catch (const svc::ConfigError& e) {
+  } catch (const runtime::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("events.kinds"), std::string::npos) << e.what();
   }
   c.events_kinds = "IC,IC";
-  EXPECT_THROW(validate(c), svc::ConfigError);
+  EXPECT_THROW(validate(c), runtime::ConfigError);
 }
 
 TEST(BridgeFootSensor, AReplayedTrialUsesItsEventsFileFromItsFirstSample) {

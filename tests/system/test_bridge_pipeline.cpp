@@ -10,13 +10,13 @@
 #include <memory>
 #include <vector>
 
-#include "common/conversions.hpp"
+#include "svc/conversions.hpp"
 #include "data/synth.hpp"
 #include "encoder_bridge/joint_pipeline.hpp"
 #include "encoder_bridge/replay_source.hpp"
 #include "encoder_bridge/synthetic_source.hpp"
-#include "gait/estimator.hpp"
-#include "gait/model_io.hpp"
+#include "estimation/estimator.hpp"
+#include "model/model_io.hpp"
 
 namespace gaitcast::bridge {
 namespace {

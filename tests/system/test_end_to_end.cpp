@@ -5,7 +5,7 @@
 
 #include <thread>
 
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "system_support.hpp"
 
 namespace gaitcast::system_test {

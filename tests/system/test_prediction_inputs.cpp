@@ -8,9 +8,9 @@
 #include <limits>
 #include <thread>
 
-#include "common/clock.hpp"
-#include "common/conversions.hpp"
-#include "common/model_file.hpp"
+#include "runtime/clock.hpp"
+#include "svc/conversions.hpp"
+#include "svc/model_file.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/writer.hpp"
 #include "system_support.hpp"
@@ -58,9 +58,9 @@ class PredictionInputs : public ::testing::Test {
     svc::StateMeta meta;
     meta.seq = ++seq_;
     meta.joint_seq = seq_;
-    meta.stamp_ns = svc::mono_ns();
+    meta.stamp_ns = runtime::mono_ns();
     svc::to_msg(est, Vector6::Constant(0.1), 0x3f, meta, m);
-    m.publish_mono_ns(svc::mono_ns());
+    m.publish_mono_ns(runtime::mono_ns());
     return m;
   }
   bool reason_reaches(const std::string& reason, std::uint64_t count) {

@@ -5,7 +5,7 @@
 
 #include <thread>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "system_support.hpp"
 
 namespace gaitcast::system_test {

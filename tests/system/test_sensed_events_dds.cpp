@@ -14,10 +14,10 @@
 #include <map>
 #include <thread>
 
-#include "common/conversions.hpp"
+#include "svc/conversions.hpp"
 #include "dds/topic_names.hpp"
 #include "dds/writer.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "joint_injector.hpp"
 #include "system_support.hpp"
 

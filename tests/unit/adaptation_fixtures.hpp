@@ -5,8 +5,8 @@
 #include <string>
 
 #include "data/synth.hpp"
-#include "gait/adaptation.hpp"
-#include "gait/training.hpp"
+#include "learning/adaptation.hpp"
+#include "learning/training.hpp"
 
 namespace gaitcast::adaptation_test {
 

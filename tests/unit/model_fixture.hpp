@@ -2,7 +2,7 @@
 // A small, fully specified GaitModel for tests that must not depend on training.
 #include <random>
 
-#include "gait/gait_model.hpp"
+#include "model/gait_model.hpp"
 
 namespace gaitcast::testing {
 

@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "gait/gait_model.hpp"
-#include "gait/measurement_model.hpp"
+#include "model/gait_model.hpp"
+#include "estimation/measurement_model.hpp"
 
 namespace gaitcast::testing {
 

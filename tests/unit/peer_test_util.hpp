@@ -7,7 +7,7 @@
 
 #include "data/synth.hpp"
 #include "data/trial_io.hpp"
-#include "gait/training.hpp"
+#include "learning/training.hpp"
 #include "validation/peers/peer_runner.hpp"
 #include "validation/peers/peer_training.hpp"
 

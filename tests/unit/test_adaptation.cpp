@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "adaptation_fixtures.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "validation/validation.hpp"
 
 namespace gaitcast {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "data/synth.hpp"
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "trial_fixtures.hpp"
 #include "validation/calibration.hpp"
 #include "validation/report.hpp"

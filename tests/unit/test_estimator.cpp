@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
 #include "model_fixture.hpp"
 #include "model_walk.hpp"
 

@@ -22,8 +22,8 @@
 
 #include "data/preprocess.hpp"
 #include "data/synth.hpp"
-#include "gait/estimator.hpp"
-#include "gait/training.hpp"
+#include "estimation/estimator.hpp"
+#include "learning/training.hpp"
 #include "model_walk.hpp"
 
 namespace gaitcast {

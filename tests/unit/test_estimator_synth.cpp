@@ -9,9 +9,9 @@
 
 #include "data/preprocess.hpp"
 #include "data/synth.hpp"
-#include "gait/estimator.hpp"
-#include "gait/predictor.hpp"
-#include "gait/training.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/predictor.hpp"
+#include "learning/training.hpp"
 #include "model_walk.hpp"
 
 namespace gaitcast {

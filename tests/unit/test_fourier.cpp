@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "gait/fourier.hpp"
+#include "model/fourier.hpp"
 
 namespace gaitcast {
 namespace {

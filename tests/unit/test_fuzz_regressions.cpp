@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "gait/estimator.hpp"
-#include "gait/model_io.hpp"
-#include "gait/predictor.hpp"
+#include "estimation/estimator.hpp"
+#include "model/model_io.hpp"
+#include "estimation/predictor.hpp"
 
 namespace gaitcast {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <random>
 
-#include "gait/gait_model.hpp"
+#include "model/gait_model.hpp"
 #include "model_fixture.hpp"
 
 namespace gaitcast {

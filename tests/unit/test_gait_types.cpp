@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "gait/gait_types.hpp"
+#include "vocabulary/gait_types.hpp"
 
 namespace gaitcast {
 

@@ -6,8 +6,8 @@
 #include <Eigen/LU>
 #include <memory>
 
-#include "gait/arrival_cost.hpp"
-#include "gait/estimator.hpp"
+#include "estimation/arrival_cost.hpp"
+#include "estimation/estimator.hpp"
 #include "model_fixture.hpp"
 #include "model_walk.hpp"
 

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "gait/model_io.hpp"
+#include "model/model_io.hpp"
 #include "model_fixture.hpp"
 
 namespace gaitcast {

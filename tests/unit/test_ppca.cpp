@@ -3,7 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "gait/ppca.hpp"
+#include "learning/ppca.hpp"
 
 namespace gaitcast {
 namespace {

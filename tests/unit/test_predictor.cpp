@@ -5,7 +5,7 @@
 #include <memory>
 #include <random>
 
-#include "gait/predictor.hpp"
+#include "estimation/predictor.hpp"
 #include "model_fixture.hpp"
 
 namespace gaitcast {

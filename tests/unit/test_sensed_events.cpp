@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "data/event_sensor_sim.hpp"
-#include "gait/sensed_events.hpp"
+#include "estimation/sensed_events.hpp"
 
 namespace gaitcast {
 namespace {

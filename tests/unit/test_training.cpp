@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "data/synth.hpp"
-#include "gait/training.hpp"
+#include "learning/training.hpp"
 
 namespace gaitcast {
 namespace {

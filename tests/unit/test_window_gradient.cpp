@@ -5,7 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "gait/window_problem.hpp"
+#include "estimation/window_problem.hpp"
 #include "model_fixture.hpp"
 #include "model_walk.hpp"
 

@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string>
 
-#include "gait/estimator.hpp"
-#include "gait/gait_types.hpp"
-#include "gait/measurement_model.hpp"
+#include "estimation/estimator.hpp"
+#include "vocabulary/gait_types.hpp"
+#include "estimation/measurement_model.hpp"
 
 namespace gaitcast::validation {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "data/trial_io.hpp"
-#include "gait/gait_model.hpp"
+#include "model/gait_model.hpp"
 #include "validation/peers/adaptive_oscillator.hpp"
 #include "validation/peers/timer_peer.hpp"
 

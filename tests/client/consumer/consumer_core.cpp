@@ -1,5 +1,5 @@
 // gaitcast::core from the installed package: load a gait model in-process: consumer_core MODEL
-#include <gait/model_io.hpp>
+#include <model/model_io.hpp>
 #include <cstdio>
 
 int main(int, char** argv) {

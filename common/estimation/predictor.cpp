@@ -1,0 +1,185 @@
+#include "estimation/predictor.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gaitcast {
+
+const char* to_string(EventRule r) { return r == EventRule::NextCycle ? "next-cycle" : "grace"; }
+
+EventRule parse_event_rule(const std::string& text) {
+  if (text == "next-cycle" || text == "eq36") return EventRule::NextCycle;
+  if (text == "grace") return EventRule::Grace;
+  throw std::invalid_argument("event rule = '" + text + "' is invalid (allowed: next-cycle, grace)");
+}
+
+Predictor::Predictor(const GaitModel& model, const PredictorConfig& cfg) : model_(model), mm_(model), cfg_(cfg) {
+  if (!(cfg.grace >= 0.0 && cfg.grace < 0.5)) {
+    throw std::invalid_argument("predictor config: grace = " + std::to_string(cfg.grace) + " is invalid (allowed: [0, 0.5))");
+  }
+}
+
+double Predictor::quad(const GaitEstimate& est, const double* g) const {
+  // g^T P g without temporaries (P is column-major).
+  const Eigen::Index n = est.P.rows();
+  double sum = 0.0;
+  for (Eigen::Index c = 0; c < n; ++c) {
+    if (g[c] == 0.0) continue;
+    double col = 0.0;
+    for (Eigen::Index r = 0; r < n; ++r) col += est.P(r, c) * g[r];
+    sum += col * g[c];
+  }
+  return std::max(0.0, sum);
+}
+
+void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, double h, HorizonPrediction& out) const {
+  const int m = model_.modes();
+  const int n = state_size(m);
+  const int n2k = model_.basis().size();
+  const Eigen::MatrixXd& C = model_.joint_coefficients();
+  const double v = est.x(kIdxV);
+  const double sigma2 = model_.sigma2();
+  const int d = model_.hyperparameters().points;
+  MeasurementModel::Projection proj;
+  mm_.project(est.x.data() + kIdxLatent, proj);
+  out.horizon_s = h;
+  const double c2 = std::max(1.0, est.variance_scale);  // see GaitEstimate::variance_scale
+  const UncertaintyCalibration& cal = model_.calibration();  // G10: factors learned by cross-validation
+  // Basis rows for orders -1..3 at the future phase and -1..0 at the current phase.
+  std::array<double, 5 * 2 * kMaxHarmonics> fut_buf{};
+  std::array<double, 2 * 2 * kMaxHarmonics> now_buf{};
+  Eigen::Map<Eigen::MatrixXd> fut(fut_buf.data(), 5, n2k);
+  Eigen::Map<Eigen::MatrixXd> now(now_buf.data(), 2, n2k);
+  std::array<double, 64 + 3> g{};  // gradient workspace (n <= 67)
+  std::array<double, 64> rowbuf{};
+  std::array<double, 2 * kMaxHarmonics> diffbuf{};
+  Eigen::Map<Eigen::RowVectorXd> diff(diffbuf.data(), n2k);
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double s_now = est.x(kIdxSl) - (leg == 1 ? est.x(kIdxDs) : 0.0);
+    const double s_fut = s_now + v * h;  // eq. (32)-(33)
+    model_.basis().eval_orders(s_fut, -1, 3, fut);
+    model_.basis().eval_orders(s_now, -1, 0, now);
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const Eigen::Map<const Eigen::VectorXd> c(proj.c[j], n2k);
+      double F[5];  // f^(p) at s_fut for p = -1..3
+      for (int p = 0; p < 5; ++p) F[p] = fut.row(p).dot(c);
+      const double Fnow = now.row(0).dot(c), fnow = now.row(1).dot(c);
+      const auto Cj = C.middleCols(j * (m + 1), m);
+      JointPrediction& jp = out.channel[static_cast<std::size_t>(leg * kJointsPerLeg + j)];
+      const double sign_ds = leg == 1 ? -1.0 : 0.0;
+      Eigen::Map<Eigen::RowVectorXd> row(rowbuf.data(), m);
+
+      // Angle: q_now + F(s_fut) - F(s_now).
+      jp.angle.value = angle_now(leg * kJointsPerLeg + j) + F[0] - Fnow;
+      g.fill(0.0);
+      g[kIdxV] = F[1] * h;
+      g[kIdxSl] = F[1] - fnow;
+      g[kIdxDs] = sign_ds * (F[1] - fnow);
+      if (m > 0) {
+        diff = fut.row(0) - now.row(0);
+        row.noalias() = diff * Cj;
+        for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
+      }
+      jp.angle.std = cal.angle * std::sqrt(c2 * (quad(est, g.data()) + sigma2 * v * std::abs(h) / d));
+
+      // Velocity, acceleration, jerk: v^(p+1) f^(p)(s_fut), p = 0, 1, 2.
+      SignalPrediction* sig[3] = {&jp.velocity, &jp.acceleration, &jp.jerk};
+      double vp = v;  // v^(p+1)
+      for (int p = 0; p < 3; ++p) {
+        const double fp = F[p + 1], fp1 = F[p + 2];
+        sig[p]->value = vp * fp;
+        g.fill(0.0);
+        g[kIdxV] = (p + 1) * (vp / v) * fp + vp * fp1 * h;
+        g[kIdxSl] = vp * fp1;
+        g[kIdxDs] = sign_ds * vp * fp1;
+        if (m > 0) {
+          diff = vp * fut.row(p + 1);
+        row.noalias() = diff * Cj;
+          for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
+        }
+        const double model_var = p == 0 ? v * v * sigma2 : 0.0;  // eq. (28)
+        sig[p]->std = (p == 0 ? cal.velocity : 1.0) * std::sqrt(c2 * (quad(est, g.data()) + model_var));
+        vp *= v;
+      }
+    }
+  }
+  (void)n;
+}
+
+void Predictor::predict_events(const GaitEstimate& est, EventPrediction& out) const {
+  predict_events(est, cfg_.rule, out);
+}
+
+namespace {
+
+/// G11: the foot sensor's own forecast (last sensed event of the kind + whole sensed strides)
+/// fused with the model's by inverse variance, when both refer to the same event.
+void fuse_sensed_timing(const SensedTiming& st, GaitEvent ev, double t_now, EventTiming& et) {
+  const auto k = static_cast<std::size_t>(ev);
+  // G13: the model's forecast errors near the lead, as seen on this subject's sensed events:
+  // remove their mean and widen to their spread, in proportion to how far ahead this forecast is.
+  if (std::isfinite(st.forecast_bias_s[k]) && et.time_to_s > 0.0) {
+    const double scale = std::min(et.time_to_s / kForecastLeadS, 2.0);
+    et.at_s -= scale * st.forecast_bias_s[k];
+    et.time_to_s = et.at_s - t_now;
+    et.std_s = std::max(et.std_s, scale * st.forecast_sd_s[k]);
+  }
+  const double last = st.last_s[k];
+  const double T = st.stride_s;
+  if (!std::isfinite(last) || !std::isfinite(T) || !(T > 0.0) || !(st.stride_std_s > 0.0) || !(et.std_s > 0.0)) return;
+  const double n = std::max(1.0, std::round((et.at_s - last) / T));
+  const double t_timer = last + n * T;
+  if (std::abs(t_timer - et.at_s) > 0.25 * T) return;  // not the same event: keep the model's
+  const double var_timer = n * n * st.stride_std_s * st.stride_std_s;
+  const double var_model = et.std_s * et.std_s;
+  const double w = var_timer / (var_timer + var_model);  // weight of the model
+  et.at_s = w * et.at_s + (1.0 - w) * t_timer;
+  et.time_to_s = et.at_s - t_now;
+  et.std_s = std::sqrt(var_model * var_timer / (var_model + var_timer));
+}
+
+}  // namespace
+
+void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPrediction& out) const {
+  const int m = model_.modes();
+  const double v = est.x(kIdxV);
+  const auto xstar = est.x.segment(kIdxLatent, m);
+  const double c2 = std::max(1.0, est.variance_scale);  // see GaitEstimate::variance_scale
+  std::array<double, 64 + 3> g{};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double s = est.x(kIdxSl) - (leg == 1 ? est.x(kIdxDs) : 0.0);
+    const double frac = s - std::floor(s);
+    for (GaitEvent ev : kAllEvents) {
+      EventTiming& et = out.legs[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
+      et.available = model_.has_event(ev);
+      if (!et.available) {
+        et = EventTiming{};
+        continue;
+      }
+      // eq. (35), plus the subject's timing learned from sensed events (docs/method.md G9)
+      const double s_ev = model_.event_phase(ev, xstar) + est.event_phase_offset[leg][static_cast<std::size_t>(ev)];
+      double dphase = s_ev - frac;
+      // eq. (36) wraps into [0, 1); the grace rule into [-grace, 1 - grace).
+      const double lo = rule == EventRule::NextCycle ? 0.0 : -cfg_.grace;
+      dphase -= std::floor(dphase - lo);
+      et.phase = s_ev;
+      et.time_to_s = dphase / v;
+      et.at_s = est.t_s + et.time_to_s;
+      g.fill(0.0);
+      g[kIdxV] = -et.time_to_s / v;
+      g[kIdxSl] = -1.0 / v;
+      g[kIdxDs] = leg == 1 ? 1.0 / v : 0.0;
+      if (m > 0 && ev != GaitEvent::IC) {
+        const Eigen::MatrixXd& H = model_.event_modes();
+        const int e = model_event_index(ev);
+        for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = H(e, i) / v;
+      }
+      et.std_s = model_.calibration().event[static_cast<std::size_t>(ev)] *
+                 std::sqrt(c2 * (quad(est, g.data()) + model_.event_noise_variance(ev) / (v * v)));
+      fuse_sensed_timing(est.sensed_timing[static_cast<std::size_t>(leg)], ev, est.t_s, et);
+    }
+  }
+}
+
+}  // namespace gaitcast

@@ -1,0 +1,26 @@
+# cmake -DBUILD_DIR=<build> -DPROBES=<target:header:missing|builds,...> -P layering_probe.cmake
+# A "missing" probe passes only when its build fails because the header is not found (any other
+# failure is a broken probe, not a proof); a "builds" probe must build.
+string(REPLACE "," ";" probes "${PROBES}")
+set(failures 0)
+foreach(probe ${probes})
+  string(REPLACE ":" ";" parts "${probe}")
+  list(GET parts 0 target)
+  list(GET parts 1 header)
+  list(GET parts 2 expected)
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${target}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  set(log "${out}${err}")
+  string(FIND "${log}" "${header}: No such file or directory" not_found)
+  if(expected STREQUAL "missing" AND NOT rc EQUAL 0 AND NOT not_found EQUAL -1)
+    message(STATUS "ok   ${target}: ${header} is out of reach")
+  elseif(expected STREQUAL "builds" AND rc EQUAL 0)
+    message(STATUS "ok   ${target}: builds with ${header}")
+  else()
+    math(EXPR failures "${failures} + 1")
+    message(STATUS "FAIL ${target}: expected '${expected}' for ${header}, build rc ${rc}\n${log}")
+  endif()
+endforeach()
+if(failures GREATER 0)
+  message(FATAL_ERROR "${failures} layering probe(s) failed")
+endif()
