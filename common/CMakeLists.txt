@@ -67,6 +67,7 @@ add_library(gaitcast_estimation STATIC
   estimation/estimator_startup.cpp
   estimation/estimator_events.cpp
   estimation/estimator_conformance.cpp
+  estimation/conformance_monitor.cpp
   estimation/predictor.cpp
   estimation/sensed_events.cpp
 )

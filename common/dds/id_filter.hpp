@@ -7,10 +7,8 @@
 /// deserializing it into DynamicData, and in 2.9 that path throws and catches C++ exceptions
 /// per sample. Exception unwinding takes a process-wide lock (_Unwind_Find_FDE), so ten horizon
 /// clients in one process, each reading every reply and dropping the nine tenths that are not
-/// theirs, serialised on that lock: horizon round trips went from ~1 ms to 40-50 ms p50 with
-/// ~200 ms p99 and timeouts (perf: DynamicDataFactory::delete_data, _Unwind_Find_FDE,
-/// __gxx_personality_v0 at the top of the client; docs/reliability.md "Soak"). This filter
-/// compares a few bytes of the payload instead.
+/// theirs, serialised on that lock (measured and profiled: docs/reliability.md "Soak"). This
+/// filter compares a few bytes of the payload instead.
 ///
 /// What it filters: every gaitcast type that readers filter starts with its id, a string
 /// (JointState, GaitState, GaitEvents: subject_id; HorizonRequest, HorizonReply: client_id;

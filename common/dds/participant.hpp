@@ -33,9 +33,9 @@ class DdsError : public std::runtime_error {
 
 /// Transports of the in-code loopback QoS. Both keep every packet on lo.
 enum class LoopbackTransports {
-  /// UDPv4 on 127.0.0.1 plus shared memory (issue 5 section 7). Measured here: Fast DDS 2.9
-  /// then sends each user sample to a same-host reader over BOTH transports (the receiver
-  /// drops the duplicate), about 1.6x the DDS CPU of either alone.
+  /// UDPv4 on 127.0.0.1 plus shared memory. Fast DDS 2.9 then sends each user sample to a
+  /// same-host reader over BOTH transports (the receiver drops the duplicate): more DDS CPU
+  /// than either alone (docs/services.md, "Benchmarks").
   kUdpAndShm,
   /// UDPv4 on 127.0.0.1 only: one send per sample and reader, no /dev/shm files at all;
   /// Cyclone DDS interop works the same (it never uses Fast DDS's shared memory).

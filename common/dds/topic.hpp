@@ -53,9 +53,7 @@ struct TopicState {
 /// threads writing a keyed type at once, as the estimator's workers do with GaitState, then
 /// get each other's or a mixed key hash: the sample goes out under a bogus instance, and the
 /// writer's keep-last history keeps every bogus instance (its key payload and up to `depth`
-/// samples) until the writer is deleted. Measured before this lock: 1.48 million wrong
-/// handles of 4 million calls from two threads in a tight loop, and the estimator's heap
-/// growing ~38 KiB/min with 10 subjects (docs/reliability.md, "Estimator memory").
+/// samples) until the writer is deleted (measured: docs/reliability.md, "Estimator memory").
 template <class P>
 class CountingType : public P {
  public:

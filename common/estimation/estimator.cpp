@@ -47,16 +47,12 @@ GaitEstimator::GaitEstimator(std::shared_ptr<const GaitModel> model, const Estim
       Q_(n_, n_),
       scratch_(n_, n_),
       H_ldlt_(n_),
-      Pcur_(n_, n_),
-      Cnis_(kChannels, n_),
-      PCt_(n_, kChannels),
-      Snis_(kChannels, kChannels),
-      S_ldlt_(kChannels),
       xpred_(n_),
       scale_(n_),
-      nis_tmp_(kChannels),
-      nis_ring_(static_cast<std::size_t>(cfg_.nis_window), 0.0),
-      dof_ring_(static_cast<std::size_t>(cfg_.nis_window), 0),
+      nis_ws_{Eigen::VectorXd(n_), Eigen::MatrixXd(n_, n_), Eigen::MatrixXd(kChannels, n_),
+              Eigen::MatrixXd(n_, kChannels), Eigen::MatrixXd(kChannels, kChannels),
+              Eigen::LDLT<Eigen::MatrixXd>(kChannels), Eigen::VectorXd(kChannels), Vector6{}, Vector6{}},
+      conformance_(cfg_),
       I_n_(Eigen::MatrixXd::Identity(n_, n_)),
       sensed_(cfg_.sensed) {
   const int m = model_->modes();
@@ -72,7 +68,7 @@ GaitEstimator::GaitEstimator(std::shared_ptr<const GaitModel> model, const Estim
   wd_.prior_mean = Eigen::VectorXd::Zero(n_);
   wd_.prior_info = Eigen::MatrixXd::Identity(n_, n_);
   if (cfg_.formulation == MheFormulation::Full) {
-    Hfull_.resize(n_ * (cfg_.window + 1), n_ * (cfg_.window + 1));
+    H_full_.resize(n_ * (cfg_.window + 1), n_ * (cfg_.window + 1));
   }
   // Mean-gait projection (x* = 0) for the start-up grid, and its velocity RMS at the mean
   // stride time, the yardstick of "is this walking".
@@ -98,12 +94,8 @@ void GaitEstimator::reset() {
   have_solution_ = false;
   have_scaling_ = false;
   have_last_ = false;
-  nonconforming_steps_ = 0;
   solver_failures_ = 0;
-  nis_pos_ = nis_count_ = 0;
-  nis_baseline_ = 0.0;
-  fit_level_ = 0.0;  // a new subject (or none): its level is unknown; re-initializations keep it
-  adapting_s_ = 0.0;
+  conformance_.forget_subject();  // a new subject (or none): its level is unknown (G5)
   pending_reinit_ = pending_diverged_ = false;
   sensed_.reset();  // a new subject: its event timings are unknown again (G9)
   est_ = GaitEstimate{};
@@ -130,7 +122,7 @@ void GaitEstimator::start_from(double t_s, const Eigen::VectorXd& mean, const Ei
 
 double GaitEstimator::measurement_variance(double v) const {
   const double vv = std::max(v, lower_(kIdxV));
-  // eq. (30) is the model's own residual; a real sensor adds its noise on top (independent).
+  // eq. (30) is the model's own residual; a real sensor adds its noise on top (G1).
   return vv * vv * model_->sigma2() + cfg_.velocity_noise_std * cfg_.velocity_noise_std;
 }
 
@@ -196,11 +188,8 @@ void GaitEstimator::start_initialization(bool diverged) {
   window_.clear();
   have_solution_ = false;
   have_scaling_ = false;
-  nonconforming_steps_ = 0;
   solver_failures_ = 0;
-  nis_pos_ = nis_count_ = 0;
-  nis_baseline_ = 0.0;
-  adapting_s_ = 0.0;
+  conformance_.restart();  // the same subject: its own level f is kept (G5)
   pending_reinit_ = pending_diverged_ = false;
   arrival_.set_process_noise_scale(1.0);
 }
@@ -289,7 +278,7 @@ void GaitEstimator::solve_window() {
     }
     wd_.meas_weight = 1.0 / measurement_variance(Xhat_(count * n_ + kIdxV));
     full_.set_data(&wd_);
-    auto Hs = Hfull_.topLeftCorner(dim, dim);
+    auto Hs = H_full_.topLeftCorner(dim, dim);
     full_.gauss_newton(Xhat_.head(dim), Hs);
     solver->set_scaling((2.0 * Hs.diagonal()).cwiseSqrt());  // the cost's Hessian is 2 H
     r = solver->solve(full_, Xhat_.head(dim));
@@ -316,7 +305,7 @@ void GaitEstimator::publish_current(double t) {
   } else {
     const int count = static_cast<int>(window_.size());
     const int dim = n_ * (count + 1);
-    auto Hs = Hfull_.topLeftCorner(dim, dim);
+    auto Hs = H_full_.topLeftCorner(dim, dim);
     full_.gauss_newton(Xhat_.head(dim), Hs);
     // Covariance of the newest state: the last block of H^-1 (solve against the last n unit
     // vectors only).

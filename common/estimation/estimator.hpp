@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "estimation/arrival_cost.hpp"
+#include "estimation/conformance_monitor.hpp"
 #include "estimation/estimator_config.hpp"
 #include "estimation/gait_estimate.hpp"
 #include "model/gait_model.hpp"
@@ -106,19 +107,24 @@ class GaitEstimator {
   Eigen::VectorXd Xhat_;   // full: [x_0 .. x_K]
   bool have_solution_ = false;
   bool have_scaling_ = false;  // H_ holds a Gauss–Newton Hessian usable for variable scaling
-  Eigen::MatrixXd H_, Hfull_, P_ref_, Q_, scratch_;
+  // Gauss–Newton Hessian of the condensed window cost (its LDLT), for variable scaling and
+  // the arrival-cost update; the full formulation's own Hessian; scratch for propagation.
+  Eigen::MatrixXd H_, H_full_, P_ref_, Q_, scratch_;
   Eigen::LDLT<Eigen::MatrixXd> H_ldlt_;
-  Eigen::MatrixXd Pcur_, Cnis_, PCt_, Snis_;
-  Eigen::LDLT<Eigen::MatrixXd> S_ldlt_;
-  Eigen::VectorXd xpred_, scale_, nis_tmp_;
-  Vector6 hpred_, innov_;
-  std::vector<double> nis_ring_;
-  std::vector<int> dof_ring_;
-  int nis_pos_ = 0, nis_count_ = 0;
-  int nonconforming_steps_ = 0;
-  double nis_baseline_ = 0.0;  // slow average of the windowed NIS per dof (0 = not yet known)
-  double adapting_s_ = 0.0;    // how long the process-noise boost has been on without a break
-  double fit_level_ = 0.0;     // the subject's own NIS per dof while conforming (EstimatorConfig::divergence_ratio)
+  Eigen::VectorXd xpred_, scale_;
+  /// The buffers of the NIS of a new sample (update_conformance), sized at construction.
+  struct NisWorkspace {
+    Eigen::VectorXd x_pred;            // state propagated to the sample
+    Eigen::MatrixXd P_pred;            // its covariance
+    Eigen::MatrixXd C;                 // measurement Jacobian at x_pred (invalid channels zeroed)
+    Eigen::MatrixXd PCt;               // P_pred C^T
+    Eigen::MatrixXd S;                 // innovation covariance C P_pred C^T + R
+    Eigen::LDLT<Eigen::MatrixXd> S_ldlt;
+    Eigen::VectorXd S_inv_innovation;
+    Vector6 z_pred, innovation;
+  };
+  NisWorkspace nis_ws_;
+  ConformanceMonitor conformance_;
   int solver_failures_ = 0;
   double last_t_ = 0.0;
   bool have_last_ = false;

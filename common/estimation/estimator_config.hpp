@@ -29,22 +29,11 @@ struct EstimatorConfig {
   int window = 10;           ///< N, samples in the window (Table II); 1..200
   double sample_time_s = 0.01;  ///< Delta t, the nominal sample time the process noise refers to (Table II)
 
-  /// Sensor noise on the measured joint velocities, rad/s (std), added to the model's
-  /// R = v^2 sigma^2 of eq. (30), which only describes how far strides deviate from the PPCA
-  /// model. Without it a very regular training set (small sigma^2) makes noisy sensors look
-  /// non-conforming. 0.05 rad/s ~ 3 deg/s, a causally differentiated 100 Hz signal.
+  /// Sensor noise on the measured joint velocities, rad/s (std), added to eq. (30)'s R (G1).
   double velocity_noise_std = 0.05;
 
-  // Process noise per nominal sample (eq. 26, Table II); scaled by elapsed time / sample_time_s.
-  // Table II has q_v = q_s = q_x = 1e-6, "determined manually, by order of magnitude" on the
-  // paper's treadmill data. Measured here instead:
-  // - q_s: with 1e-6 the phase random walk absorbs a 2 % bias of v on synthetic walks with known
-  //   truth (amplitude and speed are confounded in eq. 29); 1e-7 keeps v within 0.8 %.
-  // - all three 10x lower again (q_v = q_x = 1e-7, q_s = 1e-8): leave-one-subject-out on
-  //   cmu-walk, knee velocity error std 6.3/10.0/13.5 -> 5.9/8.5/12.2 % at A/B/C, event IQRs
-  //   down 10-25 %, latent model better than the mean-only one (median std ratio 1.01 -> 0.92).
-  //   Short overground trials give the estimator little time; sudden changes are followed by
-  //   the adaptive boost below instead.
+  // Process noise per nominal sample (eq. 26), scaled by elapsed time / sample_time_s; lower
+  // than Table II's 1e-6 (why: docs/estimator.md "Defaults that differ from Table II").
   double q_v = 1e-7;  ///< Q_v, s^-2
   double q_s = 1e-8;  ///< Q_sl = Q_sr
   double q_x = 1e-7;  ///< Q_x (per latent variable)
@@ -57,26 +46,20 @@ struct EstimatorConfig {
   double ds_min = 0.45;       ///< lower bound on s_l - s_r
   double ds_max = 0.55;       ///< upper bound on s_l - s_r
 
-  // Solver (NLopt LD_SLSQP).
-  /// Objective calls per step (NLopt maxeval), the real-time cap. The warm start is within a
-  /// sample of the optimum, so a few SLSQP iterations suffice (cf. the real-time iteration
-  /// scheme of Kühl et al. 2011, the paper's ref. [39], which does one per sample); tracking
-  /// accuracy was the same for caps of 4 to 40 on synthetic walks. Hitting it is reported as
-  /// MaxEvalReached with the best point kept.
+  // Solver (NLopt LD_SLSQP, G3).
+  /// Objective calls per step (NLopt maxeval), the real-time cap (Kühl et al. 2011, the paper's
+  /// ref. [39]); hitting it is MaxEvalReached with the best point kept.
   int max_evaluations = 10;
   /// The same cap for the full formulation, whose (N+1)(m+3) variables need more iterations.
   int max_evaluations_full = 200;
-  /// Stopping tolerances. The warm start is within a sample of the optimum; tighter values
-  /// only add evaluations: 1e-6/1e-5 took 8.7 evaluations per step, 1e-4/1e-4 takes 3.3, with the
-  /// same leave-one-subject-out accuracy on cmu-walk (knee velocity error std 5.9/8.5/12.2 vs
-  /// 5.9/8.5/12.1 %, phase RMSE 1.30 % both) and on synthetic walks.
+  /// Stopping tolerances: the warm start is within a sample of the optimum, tighter values only
+  /// add evaluations (docs/estimator.md "Defaults that differ from Table II").
   double ftol_rel = 1e-4;
   double xtol_rel = 1e-4;
   /// The full formulation's stopping tolerance (it does not use xtol; see estimator.cpp).
   double ftol_rel_full = 1e-10;
 
-  // Start-up (no prior knowledge of phase): grid search over phase and speed on a buffer of
-  // init_window_s seconds, refine the best candidates, then start the MHE on the buffer.
+  // Start-up without prior knowledge of phase (G4).
   double init_window_s = 0.6;
   int init_phase_grid = 24;
   int init_speed_grid = 5;
@@ -90,40 +73,18 @@ struct EstimatorConfig {
   int nis_window = 25;              ///< samples averaged for the windowed conformance statistic
   double divergence_nis_per_dof = 30.0;  ///< windowed NIS / dof above this counts as non-conforming
   int divergence_steps = 30;        ///< consecutive non-conforming steps that trigger re-initialization
-  /// A subject the model fits less well has a higher NIS level of its own, f: it is
-  /// non-conforming only above max(divergence_nis_per_dof, divergence_ratio *
-  /// min(f, divergence_nis_per_dof)), i.e. well above its own level, at most divergence_ratio
-  /// times the fixed threshold. f is a slow average (adapt_baseline_s) of the windowed NIS per
-  /// dof over conforming steps only; it starts at most at divergence_nis_per_dof /
-  /// divergence_ratio (so the fixed threshold holds until the subject has shown its level) and
-  /// survives re-initializations: a fault or a wrong lock never raises it, so neither can
-  /// excuse itself. With the fixed threshold alone, a synthetic soak subject at ~32 per dof
-  /// (phase within 3 %, v within 5 % of the truth throughout) re-initialized every ~5 s
-  /// (tests/system/test_bridge_pipeline.cpp, docs/reliability.md). Subjects the model fits
-  /// (f below divergence_nis_per_dof / divergence_ratio, ~2 on synthetic and ~3 on real walks)
-  /// see the fixed threshold. 1 = the fixed threshold only.
+  /// G5: non-conforming only above max(divergence_nis_per_dof, divergence_ratio *
+  /// min(f, divergence_nis_per_dof)), f the subject's own level. 1 = the fixed threshold only.
   double divergence_ratio = 3.0;
 
-  /// Adaptive process noise: while the windowed NIS per dof exceeds both adapt_nis_per_dof
-  /// (under the model it is chi-square/dof with 6 x nis_window dof: 1 +- 0.12 at the defaults)
-  /// and adapt_ratio times its own slow baseline (an average over adapt_baseline_s while not
-  /// adapting), the process noise of v and s_l/s_r is multiplied by adapt_q_factor, so a sudden
-  /// change of speed is followed within a stride instead of several (1 disables). The relative
-  /// test matters on real data: there the NIS sits at ~3 per dof for a well-tracked subject
-  /// (the model's sigma^2 is the population's, not this subject's), and an absolute threshold
-  /// kept the boost on 79-100 % of the time, trading the latent model's accuracy away.
+  /// G6: while the windowed NIS per dof exceeds adapt_nis_per_dof and adapt_ratio times its
+  /// slow baseline (adapt_baseline_s), the process noise of v and s is multiplied by adapt_q_factor.
   double adapt_nis_per_dof = 1.5;
   double adapt_ratio = 3.0;
   double adapt_baseline_s = 5.0;
   double adapt_q_factor = 100.0;
-  /// The boost lasts at most this long without a break; a NIS level still high after it is
-  /// the new normal (e.g. a speed the model fits less well) and becomes the baseline. Without
-  /// this limit the baseline, frozen while adapting, never caught up: after a sudden 1.5x
-  /// speed-up on synthetic walks the boost stayed on for good and v wandered +-7 % around the
-  /// truth, never within 3 % for half a stride (tests/unit/test_estimator_faults.cpp,
-  /// docs/reliability.md). Measured re-lock after that speed-up (ramp end to |v error| < 3 %):
-  /// 0.27 s at 0.5 s and 0.75 s, 0.93 s at 1 s, 1.17 s at 1.5 s; the LOSO regression on
-  /// cmu-walk and the synthetic accuracy tests are unchanged at 0.5 s.
+  /// G6: the boost lasts at most this long without a break; a level still high after it
+  /// becomes the baseline (a lasting change, not a transient).
   double adapt_max_s = 0.5;
   /// Upper limit of GaitEstimate::variance_scale (the NIS baseline used to widen predictions).
   double max_variance_scale = 25.0;

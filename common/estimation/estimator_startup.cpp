@@ -1,4 +1,4 @@
-// Start-up of the estimator without prior knowledge of the phase (issue: robust start):
+// Start-up of the estimator without prior knowledge of the phase (docs/method.md G4):
 // grid search over (s_l, v) with the mean gait, refinement of the best candidates by SLSQP on
 // the whole start-up buffer, then the arrival cost from the samples before the first window
 // and a normal MHE solve on that window, so every sample counts exactly once.
@@ -157,8 +157,7 @@ void GaitEstimator::initialize_from_buffer() {
   if (cfg_.formulation == MheFormulation::Full) have_solution_ = false;  // Xhat_ from the arrival mean
   solve_window();
   publish_current(window_.back().t_s);
-  nis_pos_ = nis_count_ = 0;
-  nonconforming_steps_ = 0;
+  conformance_.restart_window();
   est_.conforming = true;
 }
 

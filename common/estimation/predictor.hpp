@@ -29,7 +29,7 @@ enum class EventRule : std::uint8_t {
   /// When the model places the event slightly early, a real event still 0.2 s away is then
   /// predicted ~1 s late: the paper's HO outliers.
   NextCycle = 0,
-  /// An event whose model phase passed less than `grace` of a cycle ago is reported as just
+  /// G7: an event whose model phase passed less than `grace` of a cycle ago is reported as just
   /// overdue (negative time to event) instead of a cycle ahead; beyond the grace it is the next
   /// cycle's event. Bounded error when the model's event timing is early, at the cost of
   /// reporting a genuinely passed event as "just passed" for grace * T seconds.

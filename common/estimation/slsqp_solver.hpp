@@ -2,7 +2,8 @@
 /// @file slsqp_solver.hpp
 /// @brief One reusable NLopt LD_SLSQP instance with bounds, mapping every outcome to
 /// SolverStatus and keeping the best point evaluated (SLSQP's returned point can be worse
-/// than one it tried, and NLopt 2.7's C++ API throws on roundoff_limited/forced_stop/failure).
+/// than one it tried, and NLopt 2.7's C++ API throws on roundoff_limited/forced_stop/failure);
+/// variables scaled by the cost's curvature, evaluations capped (docs/method.md G3).
 
 #include <Eigen/Core>
 #include <memory>
@@ -40,8 +41,7 @@ class SlsqpSolver {
   /// quasi-Newton Hessian from the identity on every call; scaling each variable by the square
   /// root of its curvature (the diagonal of the cost's Hessian, 2 x the Gauss–Newton
   /// information) makes that start nearly right: ~7 evaluations per warm-started step instead
-  /// of 40+. (Full whitening by the Cholesky factor needs 4.7 evaluations but turns the bounds
-  /// into 24 general constraints and was slower overall: 67 vs 55 us per step, measured.)
+  /// of 40+ (G3; why not full whitening: docs/estimator.md).
   /// Ones by default.
   void set_scaling(const Eigen::Ref<const Eigen::VectorXd>& d);
 

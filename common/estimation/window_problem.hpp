@@ -1,7 +1,7 @@
 #pragma once
 /// @file window_problem.hpp
 /// @brief The MHE cost (paper eq. 18) over one window, in the two formulations of
-/// estimator_config.hpp, with analytic gradients for SLSQP and Gauss–Newton Hessians for the
+/// estimator_config.hpp (condensed: docs/method.md G2), with analytic gradients for SLSQP and Gauss–Newton Hessians for the
 /// state covariance.
 ///
 /// Times inside a window are relative: sample i has tau_i = t_i - t_ref, where t_ref is the

@@ -1,7 +1,7 @@
 #pragma once
 /// @file file_security.hpp
 /// @brief Refuses model and configuration files that someone other than the operator could
-/// have written (issue 7, item 6; docs/reliability.md, "Security checks").
+/// have written (docs/reliability.md, "Security checks").
 ///
 /// A service that loads its gait model or configuration from a file others can write runs
 /// whatever they put there. Refused, with an error naming the file and the reason:

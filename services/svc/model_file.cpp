@@ -10,7 +10,7 @@ namespace gaitcast::svc {
 LoadedModel load_model_file(const std::string& path, const std::string& key) {
   if (path.empty()) throw runtime::ConfigError("config key '" + key + "' is required (a model file from `gaitcast train`)");
   // A model others could have written is refused (world-writable, or as root not owned by
-  // root/the service user): issue 7 item 6, docs/reliability.md "Security checks". The bytes
+  // root/the service user): docs/reliability.md "Security checks". The bytes
   // parsed are those of the descriptor that was checked.
   std::string text;
   try {

@@ -59,7 +59,7 @@ int service_main(int argc, char** argv, const ServiceDefinition& def, CommonConf
     apply_common_environment(schema);
     if (!config_file.empty()) {
       // Refuse a config file others could have written (world-writable, or as root not owned
-      // by root/the service user): issue 7 item 6, docs/reliability.md "Security checks". The
+      // by root/the service user): docs/reliability.md "Security checks". The
       // checked descriptor is the one read, so the file cannot be swapped in between.
       std::string text;
       try {
