@@ -4,13 +4,13 @@
 # default run): cmake -DGAITCAST_SOAK=ON ... && ctest -L soak. CI calls the script itself
 # (.ci/run, stage "soak").
 add_executable(gaitcast-soak-client soak_client.cpp)
-target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_service_common CLI11::CLI11)
+target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_svc CLI11::CLI11)
 
 # A lossy and interrupted exoskeleton <-> lab PC link (issue 13 item 4; docs/reliability.md
 # "Lossy and interrupted link"): lossy_link.py runs the real services in two network
 # namespaces, drops packets with nftables and judges what gaitcast-link-probe logged.
 add_executable(gaitcast-link-probe link_probe.cpp)
-target_link_libraries(gaitcast-link-probe PRIVATE gaitcast_service_common gaitcast::client CLI11::CLI11)
+target_link_libraries(gaitcast-link-probe PRIVATE gaitcast_svc gaitcast::client CLI11::CLI11)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # ~31 s; root only (exit 77 skipped otherwise). Serial: seven DDS processes in two namespaces.
 # Not in sanitizer builds: it asserts rates, latencies and flat RSS, which ASan's slowdown and

@@ -29,7 +29,7 @@
 #include <gaitcastPubSubTypes.h>
 #include <nlohmann/json.hpp>
 
-#include "common/clock.hpp"
+#include "runtime/clock.hpp"
 #include "dds/reader.hpp"
 #include "dds/topic_names.hpp"
 #include "runtime/fastdds_log.hpp"
@@ -67,7 +67,7 @@ class LineSink {
 template <class Sample>
 nlohmann::json step_line(const char* kind, const Sample& s) {
   return {{"k", kind},
-          {"r", svc::mono_ns()},
+          {"r", runtime::mono_ns()},
           {"j", s.joint_publish_mono_ns()},
           {"p", s.publish_mono_ns()},
           {"js", s.joint_seq()},
@@ -129,7 +129,7 @@ int run(int argc, char** argv) {
     if (statuses) {
       status_reader = std::make_unique<dds::Reader<msg::ServiceStatusPubSubType>>(
           ss, dds::StreamKind::kStatus, [&](msg::ServiceStatus&& s, const dds::fdds::SampleInfo&) {
-            sink.add({{"k", "ss"}, {"r", svc::mono_ns()}, {"svc", s.service().to_string()}, {"t", s.stamp_ns()},
+            sink.add({{"k", "ss"}, {"r", runtime::mono_ns()}, {"svc", s.service().to_string()}, {"t", s.stamp_ns()},
                       {"pub", s.published()}, {"rec", s.received()}, {"miss", s.missing()}, {"ovr", s.overruns()},
                       {"drop", s.dropped()}});
           });
@@ -156,11 +156,11 @@ int run(int argc, char** argv) {
       o.profile = profile;
       cl = std::make_unique<client::Client>(o);
     }
-    const std::int64_t start = svc::mono_ns();
+    const std::int64_t start = runtime::mono_ns();
     const std::int64_t end = start + static_cast<std::int64_t>(duration * 1e9);
     std::int64_t next_poll = start, next_horizon = start, next_flush = start;
-    while (!g_stop && svc::mono_ns() < end) {
-      const std::int64_t now = svc::mono_ns();
+    while (!g_stop && runtime::mono_ns() < end) {
+      const std::int64_t now = runtime::mono_ns();
       if (cl && now >= next_poll) {
         const auto r = cl->latest_events();
         sink.add({{"k", "poll"}, {"t", now}, {"s", status_word(r.status)}, {"j", r.value.joint_publish_mono_ns}});
@@ -168,7 +168,7 @@ int run(int argc, char** argv) {
       }
       if (cl && now >= next_horizon) {
         cl->horizon_async({0.1}, [&sink](const client::Result<client::Horizon>& h) {
-          sink.add({{"k", "hz"}, {"t", svc::mono_ns()}, {"s", status_word(h.status)}, {"age", h.value.estimate_age_ns}});
+          sink.add({{"k", "hz"}, {"t", runtime::mono_ns()}, {"s", status_word(h.status)}, {"age", h.value.estimate_age_ns}});
         });
         next_horizon += std::int64_t{horizon_ms} * 1'000'000;
       }
@@ -178,7 +178,7 @@ int run(int argc, char** argv) {
       }
       std::int64_t wake = next_flush;
       if (cl) wake = std::min({wake, next_poll, next_horizon});
-      svc::sleep_until_mono_ns(wake);
+      runtime::sleep_until_mono_ns(wake);
     }
     cl.reset();
   }
