@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "data/catmull_rom.hpp"
 #include "data/synth.hpp"
 #include "data/synth_curves.hpp"
 #include "data/synth_rng.hpp"
@@ -131,14 +132,10 @@ double synth_population_mean_normalized_velocity(Joint joint, double s) {
     }
     return g;
   }();
-  // Periodic Catmull-Rom interpolation between grid points.
+  // Periodic Catmull-Rom interpolation between grid points (G60).
   const auto& y = grid[static_cast<int>(joint)];
-  const double x = (s - std::floor(s)) * kPoints;
-  const int i = static_cast<int>(std::floor(x)) % kPoints;
-  const double a = x - std::floor(x);
-  auto at = [&](int k) { return y[static_cast<std::size_t>((k % kPoints + kPoints) % kPoints)]; };
-  const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
-  return p1 + 0.5 * a * (p2 - p0 + a * (2 * p0 - 5 * p1 + 4 * p2 - p3 + a * (3 * (p1 - p2) + p3 - p0)));
+  return catmull_rom_at([&](std::int64_t k) { return y[static_cast<std::size_t>(k)]; }, kPoints,
+                        (s - std::floor(s)) * kPoints, true);
 }
 
 double synth_mean_event_timing(GaitEvent event) {

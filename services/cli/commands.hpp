@@ -17,5 +17,6 @@ Command add_query(CLI::App& app);  // DDS client of the prediction service
 Command add_record(CLI::App& app);  // joint_state -> training trials (cmd_record.cpp)
 #endif
 Command add_validate(CLI::App& app);
+Command add_demo_summary(CLI::App& app);  // deploy/demo's report (cmd_demo_summary.cpp)
 
 }  // namespace gaitcast::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   reg(gaitcast::cli::add_record);
 #endif
   reg(gaitcast::cli::add_validate);
+  reg(gaitcast::cli::add_demo_summary);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,15 +3,15 @@
 /// @brief Replays a recorded trial at the bridge's rate, at real time or k times faster.
 ///
 /// The trial's own rate need not match the bridge's: angles are resampled with a cubic
-/// Hermite (Catmull-Rom) interpolant, which keeps the velocity continuous for the
-/// differentiator. Speed k maps tick i to trial time i * k / rate, so velocities scale by k
+/// Hermite (Catmull-Rom) interpolant (TrialResampler, G60), which keeps the velocity
+/// continuous for the differentiator. Speed k maps tick i to trial time i * k / rate, so velocities scale by k
 /// (fast-forward for testing; the estimator's v bounds then apply to k / T).
 /// Looping wraps the trial end to its start (the gait phase jumps there, like a real
 /// discontinuity; the estimator re-locks). Positions only: the bridge differentiates.
 
 #include <memory>
 
-#include "data/trial.hpp"
+#include "data/trial_resampler.hpp"
 #include "encoder_bridge/joint_source.hpp"
 
 namespace gaitcast::bridge {
@@ -25,12 +25,9 @@ class ReplaySource final : public JointSource {
   const RecordedEvents* recorded_events() const override { return &events_; }
 
  private:
-  double angle_at(Eigen::Index i, int channel) const;
-  Trial trial_;
+  TrialResampler trial_;
   SourceInfo info_;
   double step_s_;   ///< trial time per tick = speed / rate
-  double period_s_; ///< loop period = samples * dt
-  bool loop_;
   RecordedEvents events_;  // the trial's _events.csv, from its first sample
 };
 

@@ -1,4 +1,4 @@
-// gaitcast-demo-logger: the demo's recorder (deploy/demo, deploy/demo-summary). It is what the
+// gaitcast-demo-logger: the demo's recorder (deploy/demo, gaitcast demo-summary). It is what the
 // example controller was before the client library (issue 14): it subscribes with the project's
 // DDS layer directly, acts like a controller (locked events, horizon requests) and logs every
 // sample it receives for the offline comparison with the truth. For a controller, start from
@@ -14,7 +14,7 @@
 // replies (default 1) arrived; with --expect-events the program ends as soon as they have
 // (else after --duration). 1 otherwise, 2 on a usage or DDS error.
 //
-// --log-dir DIR writes what arrived, for offline comparison with the truth (deploy/demo-summary):
+// --log-dir DIR writes what arrived, for offline comparison with the truth (gaitcast demo-summary):
 //   events.csv  every GaitEvents sample (receipt time, stamps, locked, phases, 8 time-to-next)
 //   states.csv  every GaitState sample (stamps, mode, solver, compute_ns, angles, sensed_events_used)
 //   replies.csv one row per horizon of every reply (status, stamps, predicted angles and std)

@@ -65,6 +65,8 @@ gaitcast_add_deploy_gtest(test_dds_security LABEL deploy-security SOURCES test_d
                           FIXTURES test_pki)
 gaitcast_add_deploy_gtest(test_record_session LABEL deploy SOURCES test_record_session.cpp
                           LIBS gaitcast_record)
+gaitcast_add_deploy_gtest(test_demo_summary LABEL deploy SOURCES test_demo_summary.cpp
+                          LIBS gaitcast_demo_summary)
 
 # --- Cyclone DDS interop: a C subscriber built from the same IDL by Cyclone's idlc ---------
 find_program(GAITCAST_CYCLONE_IDLC idlc)
@@ -188,7 +190,7 @@ set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
                      ENVIRONMENT "${deploy_env}")
 
 # The demo itself, short (synthetic data, 10 s walk, domain 171): exit 0 only when the controller
-# got events and replies and deploy/demo-summary found the data consistent with the truth. Its
+# got events and replies and gaitcast demo-summary found the data consistent with the truth. Its
 # model is trained without the uncertainty calibration (tested in test_calibration): under ASan
 # even 2 folds made training take 70 s of the test's 90.
 set(demo_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo
