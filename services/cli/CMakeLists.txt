@@ -12,7 +12,7 @@ target_link_libraries(gaitcast PRIVATE gaitcast_core gaitcast_validation gaitcas
 configure_file(plot_validation.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/plot_validation.py COPYONLY)
 # `gaitcast query` is a DDS client: only with the services.
 if(GAITCAST_BUILD_DDS)
-  target_sources(gaitcast PRIVATE cmd_query.cpp cmd_record.cpp)
+  target_sources(gaitcast PRIVATE cmd_query.cpp cmd_record.cpp cmd_wait_ready.cpp)
   target_link_libraries(gaitcast PRIVATE gaitcast_service_common gaitcast_record gaitcast_dds
                                          gaitcast_runtime)
   target_compile_definitions(gaitcast PRIVATE GAITCAST_WITH_DDS=1)

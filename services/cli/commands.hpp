@@ -15,6 +15,7 @@ Command add_adapt(CLI::App& app);  // offline personalization (cmd_adapt.cpp)
 #ifdef GAITCAST_WITH_DDS
 Command add_query(CLI::App& app);  // DDS client of the prediction service
 Command add_record(CLI::App& app);  // joint_state -> training trials (cmd_record.cpp)
+Command add_wait_ready(CLI::App& app);  // readiness from service_status (cmd_wait_ready.cpp)
 #endif
 Command add_validate(CLI::App& app);
 Command add_demo_summary(CLI::App& app);  // deploy/demo's report (cmd_demo_summary.cpp)

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
 #ifdef GAITCAST_WITH_DDS
   reg(gaitcast::cli::add_query);
   reg(gaitcast::cli::add_record);
+  reg(gaitcast::cli::add_wait_ready);
 #endif
   reg(gaitcast::cli::add_validate);
   reg(gaitcast::cli::add_demo_summary);

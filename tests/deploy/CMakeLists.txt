@@ -143,6 +143,14 @@ set_tests_properties(deploy_services_fixture PROPERTIES FIXTURES_SETUP services_
                      LABELS deploy)
 set(services_bin $<TARGET_FILE_DIR:gaitcast-estimator>)
 
+# Readiness from gaitcast/service_status (gaitcast wait-ready, deploy/launch), domain 183. The
+# timeout case waits 6 s: discovering a new participant took up to 3 s here (one announcement period).
+add_test(NAME deploy_wait_ready
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wait_ready_test.sh ${CMAKE_BINARY_DIR}
+                 ${services_fixture}/model.json ${deploy_out} 183)
+set_tests_properties(deploy_wait_ready PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED services_model
+                     LABELS "deploy;dds;services" ENVIRONMENT "${deploy_env}")
+
 # Two hosts: bridge + estimator in ns exo, prediction + the example controller in ns labpc.
 foreach(kind exo-labpc discovery-server-xml)
   add_test(NAME deploy_two_host_services_${kind}

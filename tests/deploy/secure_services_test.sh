@@ -28,6 +28,7 @@ export FASTRTPS_DEFAULT_PROFILES_FILE="$secure_xml"
 export GAITCAST_PROFILE_PREDICTION=gaitcast_secure_prediction
 export GAITCAST_PROFILE_ESTIMATOR=gaitcast_secure_estimator
 export GAITCAST_PROFILE_ENCODER_BRIDGE=gaitcast_secure_encoder-bridge
+export GAITCAST_PROFILE_MONITOR=gaitcast_secure_monitor
 run=("$launch" --run-dir "$out/run" --domain "$domain")
 pids=()
 cleanup() {
