@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "data/text_table.hpp"
 
 namespace gaitcast {
 
@@ -14,11 +15,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::num;
 
 /// One second-order section in transposed direct form II:
 /// y = b0 x + s1;  s1' = b1 x - a1 y + s2;  s2' = b2 x - a2 y.

@@ -47,6 +47,11 @@ double quantile_sorted(const std::vector<double>& sorted, double p) {
   return sorted[lo] + a * (sorted[hi] - sorted[lo]);
 }
 
+double quantile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  return quantile_sorted(values, p);
+}
+
 double Coverage::scale_for(double target) const {
   if (n == 0) return kNaN;
   const double need = target * static_cast<double>(n);

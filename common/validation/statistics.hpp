@@ -32,6 +32,8 @@ class Moments {
 /// statistics (Hyndman & Fan type 7: numpy's and matplotlib's default, so the figures and the
 /// tables agree). NaN when empty.
 double quantile_sorted(const std::vector<double>& sorted, double p);
+/// The same on unsorted values (sorts a copy): for benchmarks and probes reporting p50/p99.
+double quantile(std::vector<double> values, double p);
 
 /// Fraction of predictions whose measured value lies inside the predicted 95 % interval,
 /// |predicted - measured| <= 1.96 sigma (calibration of the reported uncertainty).

@@ -15,6 +15,7 @@
 #include "gait/estimator.hpp"
 #include "gait/predictor.hpp"
 #include "gait/training.hpp"
+#include "validation/statistics.hpp"
 
 namespace gaitcast {
 namespace {
@@ -64,14 +65,7 @@ Fixture& fixture() {
   return f;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(pos);
-  const double a = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? (1 - a) * v[i] + a * v[i + 1] : v[i];
-}
+double percentile(const std::vector<double>& v, double p) { return v.empty() ? 0.0 : validation::quantile(v, p); }
 
 void BM_Step(benchmark::State& state, MheFormulation formulation, int m, int N) {
   Fixture& f = fixture();

@@ -32,6 +32,7 @@
 #include "dds/reader.hpp"
 #include "dds/topic_names.hpp"
 #include "runtime/fastdds_log.hpp"
+#include "validation/statistics.hpp"
 
 namespace gaitcast {
 namespace {
@@ -43,11 +44,8 @@ struct SubjectStats {
   std::int64_t max_age_ns = 0;           // worst age of the newest estimate held (issue 13)
 };
 
-std::int64_t percentile(std::vector<std::int64_t> v, double q) {
-  if (v.empty()) return 0;
-  auto it = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), it, v.end());
-  return *it;
+double percentile(const std::vector<std::int64_t>& v, double q) {
+  return v.empty() ? 0.0 : validation::quantile(std::vector<double>(v.begin(), v.end()), q);
 }
 
 int run(int argc, char** argv) {

@@ -4,7 +4,7 @@
 # default run): cmake -DGAITCAST_SOAK=ON ... && ctest -L soak. CI calls the script itself
 # (.ci/run, stage "soak").
 add_executable(gaitcast-soak-client soak_client.cpp)
-target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_service_common CLI11::CLI11)
+target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_service_common gaitcast_validation CLI11::CLI11)
 
 option(GAITCAST_SOAK "Add the soak ctest (label soak, ~2.5 minutes)" OFF)
 set(GAITCAST_SOAK_SECONDS 120 CACHE STRING "Measured seconds of the soak ctest")
