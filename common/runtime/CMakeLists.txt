@@ -15,6 +15,7 @@ add_library(gaitcast_runtime STATIC
   fastdds_log.cpp
   stop_signal.cpp
   shm_cleanup.cpp
+  sd_notify.cpp
 )
 target_include_directories(gaitcast_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(gaitcast_runtime PUBLIC gaitcast_file_security spdlog::spdlog fastrtps Threads::Threads)

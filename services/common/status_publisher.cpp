@@ -1,9 +1,28 @@
 #include "common/status_publisher.hpp"
 
+#include <atomic>
+#include <cstdio>
+
 #include "common/clock.hpp"
 #include "dds/topic_names.hpp"
+#include "runtime/sd_notify.hpp"
 
 namespace gaitcast::svc {
+
+namespace {
+
+// Under systemd (Type=notify) the process is started once its first up status is out: the
+// same moment `gaitcast wait-ready` sees it up (health ok or degraded).
+std::atomic<bool> g_told_systemd_ready{false};
+
+void tell_systemd(const char* state) {
+  std::string error;
+  if (runtime::notify_systemd(state, &error) == runtime::NotifyResult::kFailed) {
+    std::fprintf(stderr, "gaitcast: could not notify systemd (%s): %s\n", state, error.c_str());
+  }
+}
+
+}  // namespace
 
 // Every reason fits one status sample, so no non-zero count is ever left out.
 static_assert(static_cast<std::size_t>(Reason::kCount) <= msg::MAX_REASONS, "raise MAX_REASONS in gaitcast.idl");
@@ -22,6 +41,7 @@ StatusPublisher::StatusPublisher(const dds::ParticipantPtr& participant, std::st
 }
 
 StatusPublisher::~StatusPublisher() {
+  if (g_told_systemd_ready) tell_systemd("STOPPING=1");
   sample_.seq(sample_.seq() + 1);
   sample_.health(msg::HEALTH_STOPPING);
   sample_.detail("stopping");
@@ -64,6 +84,9 @@ void StatusPublisher::publish(const StatusReport& r, const ReasonCounters& reaso
   sample_.latency_p99_ns(r.latency.p99_ns);
   sample_.latency_max_ns(r.latency.max_ns);
   writer_.write(sample_);
+  if ((r.health == msg::HEALTH_OK || r.health == msg::HEALTH_DEGRADED) && !g_told_systemd_ready.exchange(true)) {
+    tell_systemd("READY=1");
+  }
 }
 
 nlohmann::json status_to_json(const msg::ServiceStatus& s) {

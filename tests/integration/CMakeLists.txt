@@ -31,6 +31,7 @@ gaitcast_add_dds_test(test_dds_teardown)
 gaitcast_add_dds_test(test_loopback_qos)
 gaitcast_add_dds_test(test_profiles)
 gaitcast_add_dds_test(test_runtime)
+gaitcast_add_dds_test(test_sd_notify)
 gaitcast_add_dds_test(test_type_support)
 
 # The same IDL through Cyclone DDS's idlc (C), for applications on other DDS implementations.
