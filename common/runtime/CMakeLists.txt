@@ -19,6 +19,7 @@ add_library(gaitcast_runtime STATIC
   config_schema.cpp
   latency_stats.cpp
   stall_watchdog.cpp
+  sd_notify.cpp
 )
 gaitcast_layer_includes(gaitcast_runtime runtime ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_runtime PUBLIC gaitcast_file_security spdlog::spdlog fastrtps Threads::Threads

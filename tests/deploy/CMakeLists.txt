@@ -68,6 +68,8 @@ gaitcast_add_deploy_gtest(test_dds_security LABEL deploy-security SOURCES test_d
                           FIXTURES test_pki)
 gaitcast_add_deploy_gtest(test_record_session LABEL deploy SOURCES test_record_session.cpp
                           LIBS gaitcast_record)
+gaitcast_add_deploy_gtest(test_demo_summary LABEL deploy SOURCES test_demo_summary.cpp
+                          LIBS gaitcast_demo_summary)
 
 # --- Cyclone DDS interop: a C subscriber built from the same IDL by Cyclone's idlc ---------
 find_program(GAITCAST_CYCLONE_IDLC idlc)
@@ -154,6 +156,14 @@ set_tests_properties(deploy_services_fixture PROPERTIES FIXTURES_SETUP services_
                      LABELS deploy)
 set(services_bin $<TARGET_FILE_DIR:gaitcast-estimator>)
 
+# Readiness from gaitcast/service_status (gaitcast wait-ready, deploy/launch), domain 183. The
+# timeout case waits 6 s: discovering a new participant took up to 3 s here (one announcement period).
+add_test(NAME deploy_wait_ready
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wait_ready_test.sh ${CMAKE_BINARY_DIR}
+                 ${services_fixture}/model.json ${deploy_out} 183)
+set_tests_properties(deploy_wait_ready PROPERTIES TIMEOUT 90 FIXTURES_REQUIRED services_model
+                     LABELS "deploy;dds;services" ENVIRONMENT "${deploy_env}")
+
 # Two hosts: bridge + estimator in ns exo, prediction + the example controller in ns labpc.
 foreach(kind exo-labpc discovery-server-xml)
   add_test(NAME deploy_two_host_services_${kind}
@@ -208,7 +218,7 @@ set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
                      ENVIRONMENT "${deploy_env}")
 
 # The demo itself, short (synthetic data, 10 s walk, domain 171): exit 0 only when the controller
-# got events and replies and deploy/demo-summary found the data consistent with the truth. Its
+# got events and replies and gaitcast demo-summary found the data consistent with the truth. Its
 # model is trained without the uncertainty calibration (tested in test_calibration): under ASan
 # even 2 folds made training take 70 s of the test's 90.
 set(demo_env GAITCAST_BUILD_DIR=${CMAKE_BINARY_DIR} GAITCAST_DEMO_DIR=${deploy_out}/demo

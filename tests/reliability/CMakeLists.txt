@@ -4,7 +4,7 @@
 # default run): cmake -DGAITCAST_SOAK=ON ... && ctest -L soak. CI calls the script itself
 # (.ci/run, stage "soak").
 add_executable(gaitcast-soak-client soak_client.cpp)
-target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_svc CLI11::CLI11)
+target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_svc gaitcast_validation CLI11::CLI11)
 
 # A lossy and interrupted exoskeleton <-> lab PC link (issue 13 item 4; docs/reliability.md
 # "Lossy and interrupted link"): lossy_link.py runs the real services in two network
