@@ -2,7 +2,7 @@
 # <gaitcast/client.h>) and the Python module over its C API. Top level, not under services/:
 # it is what other projects link, and it runs in their process, not as a service. Its headers
 # hold no DDS type, so a consumer needs neither Fast DDS headers nor this tree's.
-add_library(gaitcast_client SHARED src/client.cpp src/convert.cpp src/client_c.cpp)
+add_library(gaitcast_client SHARED src/client.cpp src/options.cpp src/convert.cpp src/client_c.cpp)
 add_library(gaitcast::client ALIAS gaitcast_client)
 target_include_directories(gaitcast_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

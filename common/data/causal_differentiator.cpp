@@ -7,7 +7,6 @@
 namespace gaitcast {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 CausalDifferentiator::CausalDifferentiator(double rate_hz, double cutoff_hz) : rate_hz_(rate_hz) {

@@ -13,7 +13,6 @@ namespace gaitcast {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 using detail::num;
 

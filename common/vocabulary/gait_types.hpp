@@ -44,7 +44,8 @@ std::optional<Leg> parse_leg(std::string_view text);
 /// "IC", "FF", "HO", "TO" (case-insensitive). Empty optional when unknown.
 std::optional<GaitEvent> parse_event(std::string_view text);
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 }  // namespace gaitcast

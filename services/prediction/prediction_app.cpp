@@ -10,6 +10,8 @@ namespace gaitcast::prediction {
 
 namespace {
 using namespace std::chrono_literals;
+// G32 item 4: how far behind the last joint sample a new writer's state is still an overlap.
+constexpr std::uint64_t kTakeoverOverlapSeq = 1000;
 std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
 }
@@ -136,6 +138,14 @@ void PredictionApp::handle_state(StateItem& item) {
     // A restarted (or moved) estimator: its seq starts again.
     ctx_.log->info("subject {}: estimates now come from another estimator instance", id);
     it->second.writer = item.writer;
+    it->second.last_seq = s.seq();
+    // G32 item 4: at a takeover both instances may have estimated the same joint sample; its
+    // events go out once. (Far behind is a restarted bridge, whose joint_seq starts again.)
+    const std::uint64_t last_joint = it->second.last_joint_seq;
+    if (s.joint_seq() <= last_joint && last_joint - s.joint_seq() < kTakeoverOverlapSeq) {
+      reasons_.add(svc::Reason::kDuplicate);
+      return;
+    }
   } else if (s.seq() == it->second.last_seq) {
     reasons_.add(svc::Reason::kDuplicate);
     return;
@@ -145,6 +155,7 @@ void PredictionApp::handle_state(StateItem& item) {
   }
   Track& track = it->second;
   track.last_seq = s.seq();
+  track.last_joint_seq = s.joint_seq();
 
   scratch_.usable = svc::usable(s);
   scratch_.locked = s.locked();

@@ -49,6 +49,7 @@ class PredictionApp {
   struct Track {
     eprosima::fastrtps::rtps::GUID_t writer;
     std::uint64_t last_seq = 0;
+    std::uint64_t last_joint_seq = 0;  // of the last state used, across writers (G32 item 4)
     std::uint64_t events_seq = 0;
   };
 

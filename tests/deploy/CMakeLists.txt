@@ -9,7 +9,7 @@ set(deploy_dir ${CMAKE_SOURCE_DIR}/deploy)
 set(deploy_out ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(gaitcast-dds-probe gaitcast_dds_probe.cpp)
-target_link_libraries(gaitcast-dds-probe PRIVATE gaitcast_dds gaitcast_runtime CLI11::CLI11)
+target_link_libraries(gaitcast-dds-probe PRIVATE gaitcast_dds gaitcast_runtime gaitcast_vocabulary CLI11::CLI11)
 add_executable(gaitcast-failover-probe failover_probe.cpp)
 target_link_libraries(gaitcast-failover-probe PRIVATE gaitcast_dds gaitcast_runtime CLI11::CLI11)
 # Read by failover_test.py (deploy_failover below).
@@ -47,7 +47,7 @@ set_tests_properties(deploy_render_loopback_profiles deploy_render_loopback_ds_p
 function(gaitcast_add_deploy_gtest name)
   cmake_parse_arguments(T "" "LABEL;FIXTURES" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE gaitcast_dds_test_support gaitcast_dds gaitcast_runtime
+  target_link_libraries(${name} PRIVATE gaitcast_dds_test_support gaitcast_dds gaitcast_runtime gaitcast_vocabulary
                                         GTest::gtest GTest::gtest_main ${T_LIBS})
   target_compile_definitions(${name} PRIVATE GAITCAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                              GAITCAST_DEPLOY_TEST_DIR="${deploy_out}")

@@ -8,9 +8,10 @@
 
 #include <gaitcast.h>
 
+#include "vocabulary/gait_types.hpp"
+
 namespace gaitcast::standin {
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kStrideHz = 1.0;  // one stride per second
 /// Amplitude (rad) and phase (rad) per channel, order hip_l, knee_l, ankle_l, hip_r, knee_r, ankle_r.
 inline constexpr double kAmplitude[6] = {0.4, 0.6, 0.25, 0.4, 0.6, 0.25};

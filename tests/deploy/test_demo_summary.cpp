@@ -157,7 +157,7 @@ TEST(DemoSummary, HorizonErrorsAgainstTheTrialAndTheHoldBaseline) {
   const HorizonErrors& h = s.horizons.begin()->second;
   EXPECT_DOUBLE_EQ(s.horizons.begin()->first, 0.1);
   EXPECT_EQ(h.n, 29u);
-  const double knee_deg = 0.01 * 180.0 / 3.14159265358979323846;
+  const double knee_deg = 0.01 * kRadToDeg;
   EXPECT_NEAR(h.knee_rmse_deg, knee_deg, 1e-5);
   ASSERT_TRUE(h.knee_median_abs_deg);
   EXPECT_NEAR(*h.knee_median_abs_deg, knee_deg, 1e-5);
@@ -166,7 +166,7 @@ TEST(DemoSummary, HorizonErrorsAgainstTheTrialAndTheHoldBaseline) {
   // Holding: sin(x) - sin(x + 0.2 pi) over whole periods has RMS 2 sin(0.1 pi) / sqrt(2).
   double hold = 0.0;
   for (int k = 0; k + 10 < kTicks; k += 10) {
-    for (int c : {1, 4}) hold += std::pow((truth(0.01 * k, c) - truth(0.01 * k + 0.1, c)) * 180.0 / 3.14159265358979323846, 2);
+    for (int c : {1, 4}) hold += std::pow((truth(0.01 * k, c) - truth(0.01 * k + 0.1, c)) * kRadToDeg, 2);
   }
   EXPECT_NEAR(h.knee_hold_rmse_deg, std::sqrt(hold / 58.0), 1e-5);
 }

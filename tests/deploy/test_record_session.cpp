@@ -18,7 +18,6 @@ namespace gaitcast::record {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 double angle(int c, double t) { return 0.1 * c + 0.5 * std::sin(2.0 * kPi * t + c); }
 

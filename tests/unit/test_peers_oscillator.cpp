@@ -7,7 +7,7 @@
 namespace gaitcast::validation {
 namespace {
 
-constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
 
 OscillatorConfig oscillator_config(double omega0) {
   OscillatorConfig c;

@@ -12,7 +12,6 @@
 namespace gaitcast {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::MatrixXd sine(double freq_hz, double rate_hz, Eigen::Index n, double amplitude = 1.0, double phase = 0.3) {
   Eigen::MatrixXd x(n, 1);

@@ -11,7 +11,6 @@
 namespace gaitcast::validation {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// 5 s at 100 Hz, a different sine per channel; left IC every 1.0 s from 0.2 s, right from 0.7 s,
 /// TO 0.6 s after each IC.

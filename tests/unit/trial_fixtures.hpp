@@ -42,7 +42,6 @@ class TempFolder {
   std::filesystem::path path_;
 };
 
-constexpr double kPi = 3.14159265358979323846;
 inline const char* kHeader = "time_s,hip_l,knee_l,ankle_l,hip_r,knee_r,ankle_r";
 
 /// Printed as real exporters do: %g, 6 significant digits (0.00833333 at 120 Hz).

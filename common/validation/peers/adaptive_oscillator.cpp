@@ -7,7 +7,7 @@
 namespace gaitcast::validation {
 
 namespace {
-constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
 double frac(double x) { return x - std::floor(x); }
 }  // namespace
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "validation/peers/peer_baseline.hpp"
+#include "vocabulary/gait_types.hpp"
 
 namespace gaitcast::validation {
 
@@ -21,10 +22,10 @@ struct OscillatorConfig {
   int oscillators = 5;          ///< M (3..7 typical)
   double nu = 10.0;             ///< ν_φ = ν_ω, coupling gain (tuned on the training folds)
   double eta = 2.0;             ///< η, learning rate of the amplitudes, 1/s (tuned likewise)
-  double omega0_rad_s = 2.0 * 3.14159265358979323846 / 1.1;  ///< initial ω: the training mean stride
+  double omega0_rad_s = 2.0 * kPi / 1.1;  ///< initial ω: the training mean stride
   double alpha1_init_rad = 0.3; ///< initial α₁ (the rest start at 0), rad
-  double omega_min_rad_s = 2.0 * 3.14159265358979323846 / 4.0;  ///< ω kept in [min, max] (G22)
-  double omega_max_rad_s = 2.0 * 3.14159265358979323846 / 0.4;
+  double omega_min_rad_s = 2.0 * kPi / 4.0;  ///< ω kept in [min, max] (G22)
+  double omega_max_rad_s = 2.0 * kPi / 0.4;
   double omega_hold_s = 1.1;        ///< ω frozen this long after the first sample (G22): one mean stride
   double min_amplitude_rad = 0.02;  ///< floor of Σα in the coupling terms (G22), rad
   double ic_phase_offset = 0.0;     ///< mean φ₁/2π at IC on the training folds, cycles
@@ -61,7 +62,7 @@ class AdaptiveOscillatorPeer final : public PeerBaseline {
   bool predict(double t_s, PeerPrediction& out) const override;
   std::int64_t events_rejected() const override { return rejected_; }
   /// Uncorrected φ₁/2π of `leg` (cycles, unwrapped) and ω; for learning the offset.
-  double raw_phase(Leg leg) const { return pools_[static_cast<std::size_t>(leg)].phi1() / (2.0 * 3.14159265358979323846); }
+  double raw_phase(Leg leg) const { return pools_[static_cast<std::size_t>(leg)].phi1() / (2.0 * kPi); }
   double omega(Leg leg) const { return pools_[static_cast<std::size_t>(leg)].omega(); }
 
  private:

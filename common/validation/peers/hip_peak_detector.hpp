@@ -4,10 +4,12 @@
 /// timer's kinematic stand-in for an IC sensor. A peak is confirmed once the angle has fallen
 /// `hysteresis_rad` below its running maximum, so it is known `detection delay` after it happened.
 
+#include "vocabulary/gait_types.hpp"
+
 namespace gaitcast::validation {
 
 struct HipPeakDetectorConfig {
-  double hysteresis_rad = 5.0 * 3.14159265358979323846 / 180.0;  ///< fall (and rise) that confirms a peak, rad
+  double hysteresis_rad = 5.0 * kDegToRad;  ///< fall (and rise) that confirms a peak, rad
   double min_interval_s = 0.5;  ///< peaks closer than this to the previous one are ignored, s
 };
 

@@ -10,7 +10,7 @@ namespace gaitcast::validation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
 double frac(double x) { return x - std::floor(x); }
 double wrap(double d) { return d - std::floor(d + 0.5); }
 

@@ -17,7 +17,7 @@ struct PeerTrainingConfig {
   std::vector<double> nu_grid{2.5, 5.0, 10.0, 20.0, 40.0};  ///< ν candidates (peer-baselines.md: 5–50)
   std::vector<double> eta_grid{0.5, 1.0, 2.0, 5.0};    ///< η candidates (0.5–5)
   int oscillators = 5;                                  ///< M
-  double detector_hysteresis_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  double detector_hysteresis_rad = 5.0 * kDegToRad;
   double detector_min_interval_strides = 0.5;  ///< refractory time, fraction of the mean stride
 };
 
