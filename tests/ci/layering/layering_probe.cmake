@@ -11,7 +11,11 @@ foreach(probe ${probes})
   execute_process(COMMAND ${CMAKE_COMMAND} --build ${BUILD_DIR} --target ${target}
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   set(log "${out}${err}")
+  # gcc: "x.hpp: No such file or directory"; clang (the sanitizer builds): "'x.hpp' file not found".
   string(FIND "${log}" "${header}: No such file or directory" not_found)
+  if(not_found EQUAL -1)
+    string(FIND "${log}" "'${header}' file not found" not_found)
+  endif()
   if(expected STREQUAL "missing" AND NOT rc EQUAL 0 AND NOT not_found EQUAL -1)
     message(STATUS "ok   ${target}: ${header} is out of reach")
   elseif(expected STREQUAL "builds" AND rc EQUAL 0)
