@@ -15,21 +15,11 @@
 #include "dds/reader.hpp"
 #include "dds/topic_names.hpp"
 #include "runtime/fastdds_log.hpp"
+#include "svc/status_publisher.hpp"
 
 namespace gaitcast::cli {
 
 namespace {
-
-const char* health_name(msg::HealthState h) {
-  switch (h) {
-    case msg::HEALTH_STARTING: return "starting";
-    case msg::HEALTH_OK: return "ok";
-    case msg::HEALTH_DEGRADED: return "degraded";
-    case msg::HEALTH_FAILED: return "failed";
-    case msg::HEALTH_STOPPING: return "stopping";
-  }
-  return "?";
-}
 
 /// Up: running its loop, healthy or not (degraded still serves). Starting, failed and
 /// stopping are not up.
@@ -124,7 +114,7 @@ Command add_wait_ready(CLI::App& app) {
           std::fprintf(ok ? stdout : stderr, "%s: no status received\n", s.c_str());
         } else {
           std::fprintf(is_up(it->second.health) ? stdout : stderr, "%s: %s (instance %s%s%s)\n", s.c_str(),
-                       health_name(it->second.health), it->second.instance.c_str(), it->second.detail.empty() ? "" : ": ",
+                       svc::health_name(it->second.health), it->second.instance.c_str(), it->second.detail.empty() ? "" : ": ",
                        it->second.detail.c_str());
         }
       }

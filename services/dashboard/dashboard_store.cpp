@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "svc/conversions.hpp"
+#include "svc/status_publisher.hpp"
 #include "vocabulary/gait_types.hpp"
 
 namespace gaitcast::dashboard {
@@ -26,17 +27,6 @@ const char* mode_name(msg::EstimatorMode m) {
     case msg::ESTIMATOR_INITIALIZING: return "initializing";
     case msg::ESTIMATOR_NOT_WALKING: return "not_walking";
     case msg::ESTIMATOR_TRACKING: return "tracking";
-  }
-  return "unknown";
-}
-
-const char* health_name(msg::HealthState h) {
-  switch (h) {
-    case msg::HEALTH_STARTING: return "starting";
-    case msg::HEALTH_OK: return "ok";
-    case msg::HEALTH_DEGRADED: return "degraded";
-    case msg::HEALTH_FAILED: return "failed";
-    case msg::HEALTH_STOPPING: return "stopping";
   }
   return "unknown";
 }
@@ -154,7 +144,7 @@ json DashboardStore::services(std::int64_t now_ns) {
     const msg::ServiceStatus& s = *sv.status;
     out.push_back({{"service", s.service().to_string()},
                    {"instance", s.instance().to_string()},
-                   {"health", health_name(s.health())},
+                   {"health", svc::health_name(s.health())},
                    {"detail", s.detail().to_string()},
                    {"subjects", s.subjects()},
                    {"received", s.received()},

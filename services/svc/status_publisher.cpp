@@ -89,6 +89,17 @@ void StatusPublisher::publish(const StatusReport& r, const ReasonCounters& reaso
   }
 }
 
+const char* health_name(msg::HealthState h) {
+  switch (h) {
+    case msg::HEALTH_STARTING: return "starting";
+    case msg::HEALTH_OK: return "ok";
+    case msg::HEALTH_DEGRADED: return "degraded";
+    case msg::HEALTH_FAILED: return "failed";
+    case msg::HEALTH_STOPPING: return "stopping";
+  }
+  return "unknown";
+}
+
 nlohmann::json status_to_json(const msg::ServiceStatus& s) {
   nlohmann::json j;
   j["health"] = static_cast<int>(s.health());

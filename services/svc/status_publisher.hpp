@@ -55,4 +55,7 @@ class StatusPublisher {
 /// the latency summary in microseconds.
 nlohmann::json status_to_json(const msg::ServiceStatus& s);
 
+/// "starting", "ok", "degraded", "failed", "stopping" ("unknown" otherwise).
+const char* health_name(msg::HealthState h);
+
 }  // namespace gaitcast::svc

@@ -1,5 +1,5 @@
 """Helpers shared by the Python scripts that start the real services on this host
-(tests/bench/service_bench.py, tests/reliability/soak.py).
+(tests/bench/service_bench.py, tests/reliability/soak.py, tests/reliability/lossy_link.py).
 
 Network safety: the services and probes they start must use the loopback-only QoS built in
 code, so every environment variable that could select a networked DDS profile is removed from
@@ -10,6 +10,18 @@ import subprocess
 
 UNSAFE_ENV = ("GAITCAST_DDS_PROFILE", "GAITCAST_DDS_DOMAIN", "GAITCAST_DDS_TRANSPORTS",
               "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER")
+
+
+def rss_kib(pid):
+    """Resident set size of a process in KiB, or None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        return None
+    return None
 
 
 def loopback_env():

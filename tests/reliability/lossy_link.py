@@ -33,7 +33,9 @@ EXO_IP, LABPC_IP = "10.77.0.1", "10.77.0.2"
 # air, while an output-hook drop would fail the sender's sendto() with EPERM.
 VETH = {"labpc": "veth-labpc", "exo": "veth-exo"}  # the pair's ends (deploy/netns-two-hosts)
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "python"))
 import lossy_link_judge as judge  # noqa: E402  (the analysis and the bounds)
+from gaitcast_loopback import rss_kib  # noqa: E402
 
 
 def outer(args):
@@ -137,16 +139,6 @@ def link_counters(exo_ns):
                 seen += counter
     return seen, dropped
 
-
-def rss_kib(pid):
-    try:
-        with open(f"/proc/{pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-    except OSError:
-        pass
-    return None
 
 
 def drive(args):

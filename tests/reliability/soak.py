@@ -30,7 +30,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
-from gaitcast_loopback import loopback_env, make_model  # noqa: E402
+from gaitcast_loopback import loopback_env, make_model, rss_kib  # noqa: E402
 
 
 def rss_slope(samples):
@@ -47,16 +47,6 @@ def rss_slope(samples):
         return None
     return 60.0 * sum((t - mt) * (r - mr) for t, r in half) / var
 
-
-def rss_kib(pid):
-    try:
-        with open(f"/proc/{pid}/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-    except OSError:
-        return None
-    return None
 
 
 def main():
