@@ -7,13 +7,25 @@
 # during authentication (signed, not encrypted): the test checks that every occurrence is one.
 #
 #   secure_wire_test.sh PROBE PKI_DIR
-# Exit 77 (skipped) without root or tcpdump. Loopback only: capture and DDS traffic stay on lo.
+# Exit 77 (skipped) without root, tcpdump or unshare. The test runs in its own network namespace
+# (private lo, private /dev/shm): on the host's lo, other tests' plaintext traffic from ephemeral
+# ports inside this domain's port range was captured too and read as a leak.
 set -euo pipefail
+
+if [ "${1:-}" != "--inside" ]; then
+  [ "$(id -u)" -eq 0 ] || { echo "SKIP: capturing on lo needs root"; exit 77; }
+  for tool in tcpdump unshare ip; do
+    command -v "$tool" >/dev/null || { echo "SKIP: $tool not found"; exit 77; }
+  done
+  exec unshare -nm "$0" --inside "$@"
+fi
+shift
+mount --make-rprivate /
+mount -t tmpfs tmpfs /dev/shm
+ip link set lo up
 
 probe="$1"
 pki="$2"
-[ "$(id -u)" -eq 0 ] || { echo "SKIP: capturing on lo needs root"; exit 77; }
-command -v tcpdump >/dev/null || { echo "SKIP: tcpdump not found"; exit 77; }
 
 domain=179
 # Fast DDS ports of this domain: 7400 + 250 * domain + offsets < 250.
@@ -41,14 +53,19 @@ run() {
   tcpdump -i lo -n -U -w "$tmp/$name.pcap" "udp portrange $lo_port-$hi_port" 2>"$tmp/$name.tcpdump" &
   local cap=$!
   pids+=("$cap")
-  sleep 1  # tcpdump needs a moment before it captures
+  # tcpdump says "listening on lo" once its capture is open.
+  local deadline=$((SECONDS + 10))
+  until grep -q "listening on" "$tmp/$name.tcpdump" 2>/dev/null; do
+    [ "$SECONDS" -lt "$deadline" ] || { echo "FAIL: tcpdump did not start"; cat "$tmp/$name.tcpdump"; exit 1; }
+    kill -0 "$cap" 2>/dev/null || { echo "FAIL: tcpdump exited"; cat "$tmp/$name.tcpdump"; exit 1; }
+    sleep 0.05
+  done
   "$probe" sub --domain $domain "${sub_args[@]}" --topic gait_events --subject "$marker" \
     --expect 20 --timeout 30 >"$tmp/$name.sub" 2>&1 &
   local sub=$!
   "$probe" pub --domain $domain "${pub_args[@]}" --topic gait_events --subject "$marker" \
     --count 20 --rate 50 >"$tmp/$name.pub" 2>&1
   wait "$sub" || { echo "FAIL: $name: subscriber did not get the samples"; cat "$tmp/$name.sub"; exit 1; }
-  sleep 0.5
   kill -INT "$cap"; wait "$cap" 2>/dev/null || true
   pids=()
 }
