@@ -100,6 +100,18 @@ for s in "${services[@]}"; do
 done
 dash_pid="$(awk '$1 == "gaitcast-dashboard.service" {print $2}' "$logs/ready")"
 [ "$(ps -o ni= -p "$dash_pid" | tr -d ' ')" = 10 ] || fail "the dashboard does not run at its unit's Nice=10"
+# CPUWeight= (emulated as the autogroup's nice, run_units.py) is what ranks units against each
+# other: the dashboard below every service.
+if [ -r "/proc/$dash_pid/autogroup" ]; then
+  group_nice() { sed -n 's/.* nice \(-\{0,1\}[0-9]*\)$/\1/p' "/proc/$1/autogroup"; }
+  dash_group="$(group_nice "$dash_pid")"
+  for s in gaitcast-estimator.service gaitcast-prediction.service gaitcast-encoder-bridge.service; do
+    pid="$(awk -v s="$s" '$1 == s {print $2}' "$logs/ready")"
+    [ -n "$pid" ] || continue
+    [ "$(group_nice "$pid")" -lt "$dash_group" ] \
+      || fail "$s (autogroup $(cat "/proc/$pid/autogroup")) is not weighted above the dashboard ($(cat "/proc/$dash_pid/autogroup"))"
+  done
+fi
 # A user of this host: the package's environment file and its example controller, with a
 # Debian PATH (its "#!/usr/bin/env python3" is Debian's python3, whatever this shell's is).
 (set -a && . /etc/gaitcast/gaitcast.env && set +a && export PATH=/usr/sbin:/usr/bin:/sbin:/bin &&

@@ -12,9 +12,13 @@
 Taken from each unit file (/etc/systemd/system, then /usr/lib/systemd/system): EnvironmentFile
 (a leading "-": optional), Environment, UnsetEnvironment, ConditionPathExists, ExecStartPre (a
 leading "-": failure ignored), ExecStart with ${VAR} (one word) and $VAR (split on blanks),
-User/Group (setpriv), Nice, CPUSchedulingPolicy (other, batch, idle), KillSignal, TimeoutStopSec. The sandboxing options are not applied
+User/Group (setpriv), Nice, CPUSchedulingPolicy (other, batch, idle), KillSignal, TimeoutStopSec,
+and CPUWeight: systemd makes each unit a cgroup with that weight; here each unit is its own
+session (as under systemd) and its autogroup gets the nice value of the same kernel weight
+(weight 100 = nice 0, each nice step a factor 1.25). The sandboxing options are not applied
 here: systemd-analyze verify checks them.
 """
+import math
 import os
 import shlex
 import signal
@@ -119,14 +123,29 @@ def as_user(u, argv):
 POLICIES = {"other": os.SCHED_OTHER, "batch": os.SCHED_BATCH, "idle": os.SCHED_IDLE}
 
 
+def autogroup_nice(u):
+    """The autogroup nice standing in for the unit's CPUWeight= (None: not set)."""
+    if "CPUWeight" not in u:
+        return None
+    weight = int(u["CPUWeight"])
+    if not 1 <= weight <= 10000:
+        raise RuntimeError(f"{u['_path']}: CPUWeight={weight} is outside 1-10000")
+    return max(-20, min(19, round(-math.log(weight / 100) / math.log(1.25))))
+
+
 def priority(u):
-    """A preexec function applying the unit's Nice= and CPUSchedulingPolicy=."""
+    """A preexec function applying the unit's session, CPUWeight=, Nice= and CPUSchedulingPolicy=."""
     nice = int(u.get("Nice", "0"))
     policy = u.get("CPUSchedulingPolicy", "other")
     if policy not in POLICIES:
         raise RuntimeError(f"{u['_path']}: CPUSchedulingPolicy={policy} is not emulated here")
+    group_nice = autogroup_nice(u)
 
     def apply():
+        os.setsid()
+        if group_nice is not None and os.path.exists("/proc/self/autogroup"):
+            with open("/proc/self/autogroup", "w") as f:
+                f.write(str(group_nice))
         os.nice(nice)
         os.sched_setscheduler(0, POLICIES[policy], os.sched_param(0))
     return apply
