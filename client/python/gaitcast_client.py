@@ -41,7 +41,7 @@ class Options(ctypes.Structure):
     _fields_ = [("subject", ctypes.c_char * 33), ("domain", _c_int32), ("profiles_file", ctypes.c_char * 256),
                 ("profile", ctypes.c_char * 64), ("shared_memory", _c_int32), ("client_id", ctypes.c_char * 33),
                 ("request_timeout_ms", _c_int32), ("stale_after_ms", _c_int32),
-                ("health_stale_after_ms", _c_int32)]
+                ("health_stale_after_ms", _c_int32), ("exclusive_ownership", _c_int32)]
 
 
 class EventForecast(ctypes.Structure):
@@ -145,7 +145,9 @@ class Client:
     the client's own threads (client.hpp), so they hold the GIL while they run: keep them short."""
 
     def __init__(self, subject, domain=None, profile=None, profiles_file=None, client_id=None,
-                 request_timeout_s=None, stale_after_s=None):
+                 request_timeout_s=None, stale_after_s=None, exclusive_ownership=None):
+        """exclusive_ownership: read with EXCLUSIVE ownership, as the services run as primary and
+        standby (dds.ownership = exclusive); None: from GAITCAST_DDS_OWNERSHIP, else shared."""
         opts = Options()
         _check(_lib.gaitcast_client_options_init(ctypes.byref(opts), subject.encode()))
         if domain is not None:
@@ -160,6 +162,8 @@ class Client:
             opts.request_timeout_ms = int(request_timeout_s * 1000)
         if stale_after_s is not None:
             opts.stale_after_ms = int(stale_after_s * 1000)
+        if exclusive_ownership is not None:
+            opts.exclusive_ownership = 1 if exclusive_ownership else 0
         handle = ctypes.c_void_p()
         _check(_lib.gaitcast_client_create(ctypes.byref(opts), ctypes.byref(handle)))
         self._handle = handle

@@ -105,6 +105,7 @@ gaitcast_status gaitcast_client_options_init(gaitcast_client_options* options, c
     options->request_timeout_ms = static_cast<int32_t>(o.request_timeout.count());
     options->stale_after_ms = static_cast<int32_t>(o.stale_after.count());
     options->health_stale_after_ms = static_cast<int32_t>(o.health_stale_after.count());
+    options->exclusive_ownership = o.exclusive_ownership ? 1 : 0;
   } catch (const std::exception& e) {
     return invalid(e.what());
   }
@@ -126,6 +127,7 @@ gaitcast_status gaitcast_client_create(const gaitcast_client_options* options, g
   o.request_timeout = ms(options->request_timeout_ms);
   o.stale_after = ms(options->stale_after_ms);
   o.health_stale_after = ms(options->health_stale_after_ms);
+  o.exclusive_ownership = options->exclusive_ownership != 0;
   try {
     *out = new gaitcast_client(o);
   } catch (const std::exception& e) {

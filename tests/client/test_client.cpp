@@ -196,6 +196,13 @@ TEST(Client, LiveServicesGiveEventsHorizonsStateAndHealth) {
   EXPECT_EQ(ch.count, 2u);
   EXPECT_DOUBLE_EQ(ch.points[1].horizon_s, 0.3);
   gaitcast_client_destroy(c);
+  // EXCLUSIVE ownership reaches DDS: its readers cannot match these SHARED writers.
+  o.exclusive_ownership = 1;
+  ASSERT_EQ(gaitcast_client_create(&o, &c), GAITCAST_OK);
+  gc::Client shared_after(options(domain));
+  ASSERT_TRUE(wait_until([&] { return shared_after.latest_events().ok(); }, 10s));
+  EXPECT_EQ(gaitcast_client_latest_events(c, &ev), GAITCAST_SERVICE_ABSENT);
+  gaitcast_client_destroy(c);
 
   // The walk ends after --duration: the events go stale.
   EXPECT_EQ(bridge->wait(20s), std::optional<int>(0)) << bridge->log();

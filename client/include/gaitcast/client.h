@@ -62,6 +62,9 @@ typedef struct gaitcast_client_options {
   int32_t request_timeout_ms;      /* default 500 */
   int32_t stale_after_ms;          /* default 250 */
   int32_t health_stale_after_ms;   /* default 3000 */
+  int32_t exclusive_ownership;     /* 1: EXCLUSIVE ownership, for services run as primary and
+                                      standby (dds.ownership = exclusive); default from
+                                      GAITCAST_DDS_OWNERSHIP, else 0 (SHARED) */
 } gaitcast_client_options;
 
 typedef struct gaitcast_event_forecast {
