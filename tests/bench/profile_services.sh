@@ -6,17 +6,29 @@
 #   unshare -nm bash -c 'mount -t tmpfs tmpfs /dev/shm && ip link set lo up &&
 #     tests/bench/profile_services.sh build MODEL.json 100 /tmp/prof estimator,prediction [--call-graph]'
 #
+# (services "none": the counters only)
 # then `perf report -i /tmp/prof/estimator.data --sort dso` (or --sort sym). Every process runs
 # at nice -15 in this shell's session, as service_bench.py runs them.
 set -euo pipefail
 [ $# -ge 5 ] || { sed -n '2,10p' "$0"; exit 2; }
 build="$1"; model="$2"; subjects="$3"; out="$4"; which="$5"; graph="${6:-}"
 command -v perf >/dev/null || { echo "perf not found (Debian: linux-perf)"; exit 2; }
+[ -x "$build/bin/gaitcast" ] || { echo "$build/bin/gaitcast not built (its wait-ready is used)"; exit 2; }
 bin="$build/bin"; mkdir -p "$out"
 common=(--domain 77 --set dds.transports=udp+shm --log-level warn)
 declare -A pid
 pids=()
-cleanup() { local p; for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
+# SIGTERM, not SIGINT: a background job of a script starts with SIGINT ignored, and a signal
+# sent before a service has installed its handler would be lost. SIGKILL after 15 s.
+cleanup() {
+  local p
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do
+    for _ in $(seq 150); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+}
 trap cleanup EXIT
 start() { local name="$1"; shift; nice -n -15 "$@" >"$out/$name.log" 2>&1 & pid[$name]=$!; pids+=($!); }
 start prediction "$bin/gaitcast-prediction" --model "$model" "${common[@]}"
@@ -39,6 +51,7 @@ for n in bridge estimator prediction; do
   read -r s0 u0 <<<"${c0[$n]}"; read -r s1 u1 <<<"$(counters "${pid[$n]}")"
   printf '%-10s context switches/s %7d  CPU %3d %%\n' "$n" $(((s1 - s0) / 4)) $(((u1 - u0) * 100 / tck / 4))
 done | tee "$out/counters.txt"
+[ "$which" != none ] || exit 0
 perf_pids=()
 for n in ${which//,/ }; do
   [ -n "${pid[$n]:-}" ] || { echo "unknown service $n (bridge, estimator, prediction)"; exit 2; }
