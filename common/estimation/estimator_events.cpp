@@ -79,8 +79,20 @@ EventVerdict GaitEstimator::fuse_event(const EventObservation& ev) {
   const double k = std::round(predicted_now - base);  // which cycle's event this is
   const double innovation = base + k - predicted_now;
   const double s = (a_now * est_.P * a_now.transpose())(0, 0) * std::max(1.0, est_.variance_scale) + r;
-  if (std::abs(innovation) > std::max(cfg_.sensed.gate_min_cycles, cfg_.sensed.gate_sigmas * std::sqrt(s)))
+  // G9's residual: where the sensed event falls in the model's phase.
+  double residual = predicted_now - model_->mean_event_phase(ev.event);
+  residual -= std::round(residual);
+  if (std::abs(innovation) > std::max(cfg_.sensed.gate_min_cycles, cfg_.sensed.gate_sigmas * std::sqrt(s))) {
+    // G15: refused events that keep agreeing are this sensor's definition of the kind.
+    sensed_.refuse(ev, residual);
     return EventVerdict::Inconsistent;
+  }
+  if (sensed_.redefined(ev.leg, ev.event)) {
+    // G15: the model's H_ev describes the training lab's event, not this one: it times the
+    // kind's forecasts (G9, G11, G13) but is not a measurement of the state.
+    sensed_.accept(ev, residual, est_.v());
+    return EventVerdict::Accepted;
+  }
   const Eigen::RowVectorXd a = row_at(arrival_.time());
   arrival_.absorb_scalar(a, base + k - a.dot(arrival_.mean()), r);
   // Stride frequency from consecutive sensed events of one kind and leg (G8): 1 / interval.
@@ -92,8 +104,7 @@ EventVerdict GaitEstimator::fuse_event(const EventObservation& ev) {
     const double rv = std::pow(cfg_.sensed.stride_cv * v_obs, 2) / std::max(1.0, est_.variance_scale);
     arrival_.absorb_scalar(av, v_obs - arrival_.mean()(kIdxV), rv);
   }
-  const double residual = predicted_now - model_->mean_event_phase(ev.event);
-  sensed_.accept(ev, residual - std::round(residual), est_.v());
+  sensed_.accept(ev, residual, est_.v());
   return EventVerdict::Accepted;
 }
 

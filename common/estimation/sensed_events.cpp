@@ -11,6 +11,9 @@ namespace gaitcast {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// A phase difference wrapped into [-0.5, 0.5) cycles.
+double wrap_cycle(double d) { return d - std::floor(d + 0.5); }
+
 void require(bool ok, const char* key, double value, const char* range) {
   if (!ok) throw std::invalid_argument(std::string("sensed_events.") + key + " = " + std::to_string(value) +
                                        " is invalid (allowed: " + range + ")");
@@ -87,8 +90,35 @@ void SensedEventTracker::accept(const EventObservation& ev, double residual, dou
   // A running mean over the first events (1/k), then the slow average: short walks learn it too.
   double& off = offset_[leg][kind];
   const double rate = std::max(cfg_.timing_rate, 1.0 / static_cast<double>(++offset_events_[leg][kind]));
-  off += rate * ev.confidence * (residual - off);
-  off = std::clamp(off, -cfg_.timing_max_cycles, cfg_.timing_max_cycles);
+  const double centre = definition_[leg][kind];
+  off += rate * ev.confidence * (wrap_cycle(residual - centre) - (off - centre));
+  off = std::clamp(off, centre - cfg_.timing_max_cycles, centre + cfg_.timing_max_cycles);
+  refused_n_[leg][kind] = 0;
+}
+
+bool SensedEventTracker::refuse(const EventObservation& ev, double residual) {
+  // G15: IC is the phase origin and TO the load's end; only FF/HO differ in definition by lab.
+  if (ev.event != GaitEvent::FF && ev.event != GaitEvent::HO) return false;
+  const auto leg = static_cast<std::size_t>(ev.leg), kind = static_cast<std::size_t>(ev.event);
+  auto& ring = refused_[leg][kind];
+  int& n = refused_n_[leg][kind];
+  if (n == kDefinitionEvents) std::rotate(ring.begin(), ring.begin() + 1, ring.end());
+  else ++n;
+  ring[static_cast<std::size_t>(n - 1)] = residual;
+  if (n < kDefinitionEvents) return false;
+  // G15: a circular mean around the newest; all must lie within half the gate's floor of it (false
+  // events fall anywhere in the stride, a different definition of the event at one place).
+  double mean = 0.0;
+  for (double r : ring) mean += wrap_cycle(r - residual) / kDefinitionEvents;
+  for (double r : ring)
+    if (std::abs(wrap_cycle(r - residual) - mean) > 0.5 * cfg_.gate_min_cycles) return false;
+  const double centre = wrap_cycle(residual + mean);
+  definition_[leg][kind] = centre;
+  redefined_[leg][kind] = true;
+  offset_[leg][kind] = centre;
+  offset_events_[leg][kind] = std::max(offset_events_[leg][kind], kDefinitionEvents);
+  n = 0;
+  return true;
 }
 
 SensedEventTracker::Offsets SensedEventTracker::offsets(const std::array<double, kEvents>& model_phase) const {
@@ -115,6 +145,8 @@ double SensedEventTracker::offset(Leg leg, GaitEvent ev) const {
 void SensedEventTracker::reset() {
   restart();
   for (auto& leg : offset_) leg.fill(0.0);
+  for (auto& leg : definition_) leg.fill(0.0);
+  for (auto& leg : redefined_) leg.fill(false);
   for (auto& leg : offset_events_) leg.fill(0);
   for (auto& leg : forecast_err_) leg.fill(ForecastErrors{});
   counts_.fill(0);
@@ -123,6 +155,7 @@ void SensedEventTracker::reset() {
 void SensedEventTracker::restart() {
   for (auto& leg : last_t_) leg.fill(kNaN);
   for (auto& leg : forecast_) leg.fill(Forecast{});
+  for (auto& leg : refused_n_) leg.fill(0);
   intervals_.fill(0);
 }
 

@@ -48,6 +48,9 @@ struct SensedTiming {
 };
 constexpr double kForecastLeadS = 0.2;  ///< G13: the lead at which forecasts are checked (Fig. 6's)
 constexpr int kForecastMinErrors = 3;
+/// G15: this many gated-out events of one leg and kind in a row that agree with each other are
+/// the sensor's own definition of that event, not false events.
+constexpr int kDefinitionEvents = 3;
 
 /// Checks and timing adaptation of sensed events (docs/method.md G8, G9).
 struct SensedEventConfig {
@@ -82,6 +85,11 @@ class SensedEventTracker {
   /// `v` (Hz) is the current stride frequency: an IC-to-IC interval far from 1/v (a missed or
   /// false IC in between) is not a stride duration (G11).
   void accept(const EventObservation& ev, double residual, double v = 0.0);
+  /// An event the innovation gate refused (G8), with its residual as in accept(). When the last
+  /// kDefinitionEvents refused FF (or HO) events of that leg (none used in between) lie within
+  /// gate_min_cycles / 2 of their mean, the kind is re-based there and true is returned (G15:
+  /// the sensor defines this event elsewhere in the stride than the training lab).
+  bool refuse(const EventObservation& ev, double residual);
   void count(EventVerdict v) { ++counts_[static_cast<int>(v)]; }
   /// True once an event of this leg and kind has been used.
   bool has_sensed(Leg leg, GaitEvent ev) const {
@@ -92,6 +100,10 @@ class SensedEventTracker {
   void note_forecast(Leg leg, GaitEvent ev, double t_s, double time_to_s);
 
   double offset(Leg leg, GaitEvent ev) const;
+  /// G15: true once refuse() re-based this leg and kind: the sensor's event is not the model's.
+  bool redefined(Leg leg, GaitEvent ev) const {
+    return redefined_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
+  }
   /// The sensor-only timing of a leg (G11).
   SensedTiming timing(Leg leg) const;
   /// Stamp of the last used event of that leg and kind; NaN when none.
@@ -113,6 +125,10 @@ class SensedEventTracker {
   SensedEventConfig cfg_;
   std::array<std::array<double, kEvents>, kLegs> last_t_{};  // NaN = none yet
   Offsets offset_{};
+  Offsets definition_{};  // G15: the centre of each offset's G9 bound (0 unless re-based)
+  std::array<std::array<bool, kEvents>, kLegs> redefined_{};
+  std::array<std::array<std::array<double, kDefinitionEvents>, kEvents>, kLegs> refused_{};  // residuals, oldest first
+  std::array<std::array<int, kEvents>, kLegs> refused_n_{};  // refused in a row since the last used one
   std::array<std::array<int, kEvents>, kLegs> offset_events_{};  // events behind each offset
   static constexpr int kIntervals = 5;
   std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1

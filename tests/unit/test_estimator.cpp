@@ -214,6 +214,40 @@ TEST(Estimator, EventMeasurementsCorrectThePhase) {
   EXPECT_LT(with, 0.02);
 }
 
+/// G15: an insole's heel-off 0.2 cycles after the model's (another lab's definition) is first
+/// refused by the gate (G8), then, its refusals agreeing, becomes the kind's offset and is used
+/// for its timing only: the state is exactly that of the same walk with the ICs alone.
+TEST(Estimator, ASensorsOwnEventDefinitionIsLearnedNotRefusedForever) {
+  auto model = test_model(3);
+  const Eigen::VectorXd xs = Eigen::VectorXd::Constant(3, 0.2);
+  const auto w = make_model_walk(*model, xs, 9.0, 100.0, [](double) { return 1.0; }, 0.0, 0.5, 0.3, 5);
+  const int n = state_size(3);
+  const double s_ho = model->event_phase(GaitEvent::HO, xs) + 0.2;
+  auto run = [&](bool with_ho, std::vector<EventVerdict>& ho) {
+    auto est = std::make_unique<GaitEstimator>(model, EstimatorConfig{});
+    Eigen::VectorXd x0(n);
+    x0 << 1.0, 0.0, 0.5, xs;
+    est->start_from(-0.01, x0, Eigen::MatrixXd::Identity(n, n) * 1e-4);
+    for (std::size_t i = 1; i < w.samples.size(); ++i) {
+      est->step(w.samples[i]);
+      const double t = w.samples[i].t_s;
+      if (std::floor(w.s_l[i]) > std::floor(w.s_l[i - 1])) est->observe_event({t, Leg::Left, GaitEvent::IC});
+      if (with_ho && std::floor(w.s_l[i] - s_ho) > std::floor(w.s_l[i - 1] - s_ho))
+        ho.push_back(est->observe_event({t, Leg::Left, GaitEvent::HO}));
+    }
+    return est;
+  };
+  std::vector<EventVerdict> ho, none;
+  const auto with = run(true, ho), without = run(false, none);
+  ASSERT_GE(ho.size(), 8u);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(kDefinitionEvents); ++k) EXPECT_EQ(ho[k], EventVerdict::Inconsistent) << k;
+  for (std::size_t k = kDefinitionEvents; k < ho.size(); ++k) EXPECT_EQ(ho[k], EventVerdict::Accepted) << k;
+  const double offset = with->estimate().event_phase_offset[static_cast<std::size_t>(Leg::Left)][static_cast<std::size_t>(GaitEvent::HO)];
+  EXPECT_NEAR(offset, 0.2, 0.02);
+  EXPECT_EQ(with->estimate().x, without->estimate().x);
+  EXPECT_LT(std::abs(phase_error(with->estimate().s_l(), w.s_l.back())), 0.02);
+}
+
 TEST(Estimator, EventMeasurementRefusedWhenNotTracking) {
   auto model = test_model(2);
   GaitEstimator est(model, EstimatorConfig{});

@@ -171,5 +171,45 @@ TEST(SensedEvents, ABiasWithinItsStandardErrorIsShrunkTowardZero) {
   EXPECT_NEAR(t.forecast_sd_s[0], std::sqrt(0.010 * 0.010 - 0.005 * 0.005), 0.001);
 }
 
+/// G15: refused events that agree (a lab's heel-off 0.2 cycles early) re-base the kind's offset,
+/// beyond G9's bound; refused events scattered over the stride (false ones) do not.
+TEST(SensedEvents, AgreeingRefusedEventsAreTheSensorsDefinition) {
+  SensedEventConfig cfg;
+  SensedEventTracker tr(cfg);
+  const Leg L = Leg::Left;
+  EXPECT_FALSE(tr.refuse({10.0, L, GaitEvent::HO}, -0.21));
+  EXPECT_FALSE(tr.refuse({11.0, L, GaitEvent::HO}, -0.19));
+  EXPECT_TRUE(tr.refuse({12.0, L, GaitEvent::HO}, -0.20));
+  EXPECT_NEAR(tr.offset(L, GaitEvent::HO), -0.20, 1e-9);
+  EXPECT_TRUE(tr.has_sensed(L, GaitEvent::HO));
+  EXPECT_TRUE(tr.redefined(L, GaitEvent::HO));
+  EXPECT_FALSE(tr.redefined(L, GaitEvent::FF));
+  // G9 then follows this subject around the new centre, bounded by timing_max_cycles about it.
+  for (int k = 0; k < 40; ++k) tr.accept({13.0 + k, L, GaitEvent::HO}, -0.25);
+  EXPECT_NEAR(tr.offset(L, GaitEvent::HO), -0.25, 1e-3);
+  for (int k = 0; k < 40; ++k) tr.accept({60.0 + k, L, GaitEvent::HO}, 0.45);  // 0.65 past the centre: -0.35
+  EXPECT_NEAR(tr.offset(L, GaitEvent::HO), -0.20 - cfg.timing_max_cycles, 1e-9);
+  EXPECT_EQ(tr.offset(Leg::Right, GaitEvent::HO), 0.0);  // per leg
+  // Across the wrap: -0.48 and 0.47 are 0.05 cycles apart.
+  EXPECT_FALSE(tr.refuse({1.0, Leg::Right, GaitEvent::FF}, -0.48));
+  EXPECT_FALSE(tr.refuse({2.0, Leg::Right, GaitEvent::FF}, 0.47));
+  EXPECT_TRUE(tr.refuse({3.0, Leg::Right, GaitEvent::FF}, 0.49));
+  EXPECT_NEAR(tr.offset(Leg::Right, GaitEvent::FF), 0.4933, 1e-3);
+  tr.reset();
+  EXPECT_EQ(tr.offset(L, GaitEvent::HO), 0.0);
+  EXPECT_FALSE(tr.redefined(L, GaitEvent::HO));
+  // IC is the phase origin (eq. 35) and TO ends the load: however they agree, never re-based.
+  for (int k = 0; k < 4; ++k) EXPECT_FALSE(tr.refuse({1.0 + k, L, GaitEvent::TO}, 0.2));
+  // False events fall anywhere: no three in a row agree, so nothing moves.
+  for (double r : {0.3, -0.1, 0.15, -0.35, 0.05, 0.4, -0.2}) EXPECT_FALSE(tr.refuse({1.0, L, GaitEvent::FF}, r));
+  EXPECT_EQ(tr.offset(L, GaitEvent::FF), 0.0);
+  // A used event in between breaks the run: the refused ones were the exception.
+  EXPECT_FALSE(tr.refuse({1.0, L, GaitEvent::HO}, 0.2));
+  EXPECT_FALSE(tr.refuse({2.0, L, GaitEvent::HO}, 0.2));
+  tr.accept({3.0, L, GaitEvent::HO}, 0.0, 1.0);
+  EXPECT_FALSE(tr.refuse({4.0, L, GaitEvent::HO}, 0.2));
+  EXPECT_NEAR(tr.offset(L, GaitEvent::HO), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace gaitcast
