@@ -1,4 +1,4 @@
-// Sensed gait events as measurements (paper §VI; docs/method.md G8, G9, G11, G13): screening,
+// Sensed gait events as measurements (paper §VI; docs/method.md G8, G9, G11, G13, G15): screening,
 // the innovation gate, the arrival-cost update, and the model's own forecasts checked against
 // the events when they come.
 #include <algorithm>
