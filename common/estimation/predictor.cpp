@@ -1,5 +1,6 @@
 #include "estimation/predictor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -33,14 +34,64 @@ double Predictor::quad(const GaitEstimate& est, const double* g) const {
   return std::max(0.0, sum);
 }
 
+SignalPrediction Predictor::angle(const GaitEstimate& est, double angle_now, int leg, int j, double h,
+                                  const Eigen::Map<Eigen::MatrixXd>& fut, const Eigen::Map<Eigen::MatrixXd>& now,
+                                  const MeasurementModel::Projection& proj, double* g) const {
+  const int m = model_.modes();
+  const int n2k = model_.basis().size();
+  const double v = est.x(kIdxV);
+  const Eigen::Map<const Eigen::VectorXd> c(proj.c[j], n2k);
+  const double F = fut.row(0).dot(c), f = fut.row(1).dot(c);
+  const double Fnow = now.row(0).dot(c), fnow = now.row(1).dot(c);
+  // Angle: q_now + F(s_fut) - F(s_now), eq. (31)-(34).
+  SignalPrediction out;
+  out.value = angle_now + F - Fnow;
+  std::fill(g, g + 64 + 3, 0.0);
+  g[kIdxV] = f * h;
+  g[kIdxSl] = f - fnow;
+  g[kIdxDs] = (leg == 1 ? -1.0 : 0.0) * (f - fnow);
+  if (m > 0) {
+    std::array<double, 2 * kMaxHarmonics> diffbuf{};
+    std::array<double, 64> rowbuf{};
+    Eigen::Map<Eigen::RowVectorXd> diff(diffbuf.data(), n2k);
+    Eigen::Map<Eigen::RowVectorXd> row(rowbuf.data(), m);
+    diff = fut.row(0) - now.row(0);
+    row.noalias() = diff * model_.joint_coefficients().middleCols(j * (m + 1), m);
+    for (int i = 0; i < m; ++i) g[kIdxLatent + i] = row(i);
+  }
+  const double c2 = std::max(1.0, est.variance_scale);  // see GaitEstimate::variance_scale
+  const double model_var = model_.sigma2() * v * std::abs(h) / model_.hyperparameters().points;
+  out.std = model_.calibration().angle * std::sqrt(c2 * (quad(est, g) + model_var));  // G10 factor
+  return out;
+}
+
+void Predictor::predict_angles(const GaitEstimate& est, const Vector6& angle_now, double h,
+                               std::array<SignalPrediction, kChannels>& out) const {
+  const int n2k = model_.basis().size();
+  const double v = est.x(kIdxV);
+  MeasurementModel::Projection proj;
+  mm_.project(est.x.data() + kIdxLatent, proj);
+  std::array<double, 2 * 2 * kMaxHarmonics> fut_buf{}, now_buf{};
+  Eigen::Map<Eigen::MatrixXd> fut(fut_buf.data(), 2, n2k);
+  Eigen::Map<Eigen::MatrixXd> now(now_buf.data(), 2, n2k);
+  std::array<double, 64 + 3> g{};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const double s_now = est.x(kIdxSl) - (leg == 1 ? est.x(kIdxDs) : 0.0);
+    model_.basis().eval_orders(s_now + v * h, -1, 0, fut);  // eq. (32)-(33)
+    model_.basis().eval_orders(s_now, -1, 0, now);
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const int ch = leg * kJointsPerLeg + j;
+      out[static_cast<std::size_t>(ch)] = angle(est, angle_now(ch), leg, j, h, fut, now, proj, g.data());
+    }
+  }
+}
+
 void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, double h, HorizonPrediction& out) const {
   const int m = model_.modes();
-  const int n = state_size(m);
   const int n2k = model_.basis().size();
   const Eigen::MatrixXd& C = model_.joint_coefficients();
   const double v = est.x(kIdxV);
   const double sigma2 = model_.sigma2();
-  const int d = model_.hyperparameters().points;
   MeasurementModel::Projection proj;
   mm_.project(est.x.data() + kIdxLatent, proj);
   out.horizon_s = h;
@@ -64,24 +115,11 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
       const Eigen::Map<const Eigen::VectorXd> c(proj.c[j], n2k);
       double F[5];  // f^(p) at s_fut for p = -1..3
       for (int p = 0; p < 5; ++p) F[p] = fut.row(p).dot(c);
-      const double Fnow = now.row(0).dot(c), fnow = now.row(1).dot(c);
       const auto Cj = C.middleCols(j * (m + 1), m);
       JointPrediction& jp = out.channel[static_cast<std::size_t>(leg * kJointsPerLeg + j)];
       const double sign_ds = leg == 1 ? -1.0 : 0.0;
       Eigen::Map<Eigen::RowVectorXd> row(rowbuf.data(), m);
-
-      // Angle: q_now + F(s_fut) - F(s_now).
-      jp.angle.value = angle_now(leg * kJointsPerLeg + j) + F[0] - Fnow;
-      g.fill(0.0);
-      g[kIdxV] = F[1] * h;
-      g[kIdxSl] = F[1] - fnow;
-      g[kIdxDs] = sign_ds * (F[1] - fnow);
-      if (m > 0) {
-        diff = fut.row(0) - now.row(0);
-        row.noalias() = diff * Cj;
-        for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
-      }
-      jp.angle.std = cal.angle * std::sqrt(c2 * (quad(est, g.data()) + sigma2 * v * std::abs(h) / d));
+      jp.angle = angle(est, angle_now(leg * kJointsPerLeg + j), leg, j, h, fut, now, proj, g.data());
 
       // Velocity, acceleration, jerk: v^(p+1) f^(p)(s_fut), p = 0, 1, 2.
       SignalPrediction* sig[3] = {&jp.velocity, &jp.acceleration, &jp.jerk};
@@ -95,7 +133,7 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
         g[kIdxDs] = sign_ds * vp * fp1;
         if (m > 0) {
           diff = vp * fut.row(p + 1);
-        row.noalias() = diff * Cj;
+          row.noalias() = diff * Cj;
           for (int i = 0; i < m; ++i) g[static_cast<std::size_t>(kIdxLatent + i)] = row(i);
         }
         const double model_var = p == 0 ? v * v * sigma2 : 0.0;  // eq. (28)
@@ -104,7 +142,6 @@ void Predictor::predict(const GaitEstimate& est, const Vector6& angle_now, doubl
       }
     }
   }
-  (void)n;
 }
 
 void Predictor::predict_events(const GaitEstimate& est, EventPrediction& out) const {

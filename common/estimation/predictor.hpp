@@ -80,6 +80,10 @@ class Predictor {
   /// Trajectory at estimate.t_s + horizon_s. `angle_now` is the measured (or filtered) angle
   /// at estimate.t_s, the integration constant. No allocation.
   void predict(const GaitEstimate& est, const Vector6& angle_now, double horizon_s, HorizonPrediction& out) const;
+  /// The angles of predict() alone (the same values and standard deviations), without the
+  /// derivatives: a trajectory drawn at many horizons (G52) costs a quarter of the work.
+  void predict_angles(const GaitEstimate& est, const Vector6& angle_now, double horizon_s,
+                      std::array<SignalPrediction, kChannels>& out) const;
 
   /// Time to the next IC/FF/HO/TO for both legs, under the configured rule (or `rule`).
   void predict_events(const GaitEstimate& est, EventPrediction& out) const;
@@ -87,6 +91,11 @@ class Predictor {
 
  private:
   double quad(const GaitEstimate& est, const double* g) const;
+  /// Channel (leg, j)'s angle at s_now + v h, eq. (31)-(34): `fut` and `now` hold the basis
+  /// orders -1 and 0 in their first two rows; `g` is the gradient workspace (64 + 3 entries).
+  SignalPrediction angle(const GaitEstimate& est, double angle_now, int leg, int j, double h,
+                         const Eigen::Map<Eigen::MatrixXd>& fut, const Eigen::Map<Eigen::MatrixXd>& now,
+                         const MeasurementModel::Projection& proj, double* g) const;
 
   const GaitModel& model_;
   MeasurementModel mm_;

@@ -54,6 +54,25 @@ TEST(Predictor, SignalsAreConsistentTimeDerivatives) {
   for (int ch = 0; ch < kChannels; ++ch) EXPECT_NEAR(a.channel[static_cast<std::size_t>(ch)].angle.value, angle_now(ch), 1e-12);
 }
 
+/// predict_angles (the dashboard's trajectory, G52) gives exactly predict()'s angles and stds.
+TEST(Predictor, AnglesAloneEqualTheFullPrediction) {
+  const GaitModel model = testing::make_random_model(4, 7, 9);
+  const Predictor pred(model);
+  GaitEstimate e = make_estimate(model, 0.9, 3.37, 0.49);
+  e.variance_scale = 1.7;
+  const Vector6 angle_now = Vector6::LinSpaced(-0.2, 0.3);
+  HorizonPrediction full;
+  std::array<SignalPrediction, kChannels> angles;
+  for (double horizon : {-1.0, -0.35, 0.0, 0.05, 0.4, 1.3}) {
+    pred.predict(e, angle_now, horizon, full);
+    pred.predict_angles(e, angle_now, horizon, angles);
+    for (std::size_t ch = 0; ch < kChannels; ++ch) {
+      EXPECT_EQ(angles[ch].value, full.channel[ch].angle.value) << "h " << horizon << " channel " << ch;
+      EXPECT_EQ(angles[ch].std, full.channel[ch].angle.std) << "h " << horizon << " channel " << ch;
+    }
+  }
+}
+
 /// The std of a prediction equals the linearized propagation of P: compare with the spread of
 /// predictions from states sampled from N(x, P).
 TEST(Predictor, StandardDeviationMatchesMonteCarlo) {
