@@ -57,7 +57,7 @@ DashboardApp::DashboardApp(const DashboardConfig& config, svc::ServiceContext& c
   events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsTopic);
   events_reader_ = std::make_unique<dds::Reader<msg::GaitEventsPubSubType>>(
       *events_topic_, dds::StreamKind::kSensor,
-      [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(std::move(e), runtime::mono_ns()); });
+      [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(e, runtime::mono_ns()); });
   sensed_topic_ = std::make_unique<dds::Topic<msg::SensedGaitEventPubSubType>>(participant_, dds::kSensedEventTopic);
   sensed_reader_ = std::make_unique<dds::Reader<msg::SensedGaitEventPubSubType>>(
       *sensed_topic_, dds::StreamKind::kEvent,
@@ -146,22 +146,25 @@ void DashboardApp::setup_http() {
   });
   http_->Get("/events", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
+    res.set_header("Connection", "close");  // the body ends when the connection does
     auto seen = std::make_shared<std::uint64_t>(0);
     ++sse_clients_;
-    res.set_chunked_content_provider(
+    // Without a length, not chunked: the stream is the body until the connection closes, and
+    // httplib writes each frame from the shared buffer; chunking copies it into every chunk (G54).
+    res.set_content_provider(
         "text/event-stream",
         [this, seen](std::size_t, httplib::DataSink& sink) {
-          std::string out;
+          std::shared_ptr<const std::string> out;
           {
             std::unique_lock<std::mutex> lock(frame_mutex_);
             // A frame newer than the last one sent, or stop; the timeout bounds a stalled producer.
             frame_cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_ || frame_seq_ != *seen; });
             if (stopping_) return false;
-            if (frame_seq_ == *seen || frame_.empty()) return true;
+            if (frame_seq_ == *seen || !frame_) return true;
             *seen = frame_seq_;
-            out = "data: " + frame_ + "\n\n";
+            out = frame_;
           }
-          return sink.write(out.data(), out.size());
+          return sink.write(out->data(), out->size());
         },
         [this](bool) { --sse_clients_; });
   });
@@ -175,7 +178,12 @@ void DashboardApp::frame_loop() {
   std::int64_t next = runtime::mono_ns();
   while (!stopping_) {
     // No /events client: no frame (the JSON and predictions are most of the dashboard's CPU).
-    std::string frame = sse_clients_.load() > 0 ? store_->everything(runtime::mono_ns()).dump() : std::string();
+    std::shared_ptr<std::string> frame;
+    if (sse_clients_.load() > 0) {
+      frame = std::make_shared<std::string>("data: ");
+      *frame += store_->everything(runtime::mono_ns()).dump();
+      *frame += "\n\n";
+    }
     {
       std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_ = std::move(frame);

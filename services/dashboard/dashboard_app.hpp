@@ -59,10 +59,11 @@ class DashboardApp {
   std::thread http_thread_;
   std::thread frame_thread_;
 
-  // The latest /events frame, built once per tick for every connected client.
+  // The latest /events frame ("data: {...}\n\n"), built once per tick and shared, not copied,
+  // by every connected client.
   std::mutex frame_mutex_;
   std::condition_variable frame_cv_;
-  std::string frame_;
+  std::shared_ptr<const std::string> frame_;
   std::uint64_t frame_seq_ = 0;
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> refused_{0};

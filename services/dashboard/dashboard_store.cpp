@@ -1,5 +1,6 @@
 #include "dashboard/dashboard_store.hpp"
 
+#include <array>
 #include <cmath>
 
 #include "svc/conversions.hpp"
@@ -20,6 +21,10 @@ const char* const kEventNames[] = {"IC", "FF", "HO", "TO"};
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+// Plotted values at the panel's resolution, 0.01 deg and 1 ms (G54): the shortest decimal form
+// of such a number has a few digits instead of 17.
+double deg(double rad) { return std::round(finite_or_zero(rad) * kRadToDeg * 100.0) / 100.0; }
+double plot_s(double s) { return std::round(s * 1000.0) / 1000.0; }
 
 const char* mode_name(msg::EstimatorMode m) {
   switch (m) {
@@ -58,11 +63,21 @@ void DashboardStore::add(msg::GaitState&& s, std::int64_t now_ns) {
   ++sl->states;
 }
 
-void DashboardStore::add(msg::GaitEvents&& e, std::int64_t now_ns) {
+void DashboardStore::add(const msg::GaitEvents& e, std::int64_t now_ns) {
+  EventsView v;
+  v.locked = e.locked();
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const msg::LegEvents& le = e.legs()[leg];
+    v.legs[leg].phase = le.phase();
+    for (int k = 0; k < kEvents; ++k) {
+      const msg::EventPrediction& ep = le.events()[k];
+      v.legs[leg].events[k] = {ep.available(), ep.time_to_next_s(), ep.time_to_next_std_s()};
+    }
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   Slot* sl = slot(e.subject_id().to_string(), now_ns);
   if (sl == nullptr) return;
-  sl->events = std::move(e);
+  sl->events = v;
   sl->events_receipt_ns = now_ns;
   ++sl->event_samples;
 }
@@ -203,16 +218,16 @@ json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t no
         mean.push_back(json::array());
         sd.push_back(json::array());
       }
-      HorizonPrediction hp;
+      std::array<SignalPrediction, kChannels> hp;
       const int steps = static_cast<int>(std::lround(kPlotSpanS / kPlotStepS));
       for (int k = -steps; k <= steps; ++k) {
         const double h = k * kPlotStepS;
-        predictor_.predict(est, angle_rad, h, hp);
-        t.push_back(h);
+        predictor_.predict_angles(est, angle_rad, h, hp);  // the angles alone (G54)
+        t.push_back(plot_s(h));
         for (int c = 0; c < kChannels; ++c) {
           const bool ok = (angle_valid >> c) & 1u;
-          mean[c].push_back(ok ? finite_or_zero(hp.channel[c].angle.value * kRadToDeg) : 0.0);
-          sd[c].push_back(ok ? finite_or_zero(hp.channel[c].angle.std * kRadToDeg) : 0.0);
+          mean[c].push_back(ok ? deg(hp[c].value) : 0.0);
+          sd[c].push_back(ok ? deg(hp[c].std) : 0.0);
         }
       }
       predicted = {{"t_s", t}, {"deg", mean}, {"std_deg", sd}};
@@ -228,9 +243,9 @@ json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t no
     if (a.stamp_ns < ref_ns - 1'000'000'000 || (!first && a.stamp_ns - last_ns < kAngleStepNs)) continue;
     first = false;
     last_ns = a.stamp_ns;
-    mt.push_back(seconds(a.stamp_ns - ref_ns));
+    mt.push_back(plot_s(seconds(a.stamp_ns - ref_ns)));
     for (int c = 0; c < kChannels; ++c) {
-      md[c].push_back(((a.valid >> c) & 1u) ? json(a.angle_rad[c] * kRadToDeg) : json(nullptr));
+      md[c].push_back(((a.valid >> c) & 1u) ? json(deg(a.angle_rad[c])) : json(nullptr));
     }
   }
   p["measured"] = {{"t_s", mt}, {"deg", md}};
@@ -239,21 +254,21 @@ json DashboardStore::panel(const std::string& id, const Slot& s, std::int64_t no
   for (int leg = 0; leg < kLegs; ++leg) {
     json l = {{"name", leg == 0 ? "left" : "right"}};
     if (s.events) {
-      const msg::LegEvents& le = s.events->legs()[leg];
-      l["phase"] = finite_or_zero(le.phase());
+      const EventsView::Leg& le = s.events->legs[leg];
+      l["phase"] = finite_or_zero(le.phase);
       json ev = json::object();
       for (int e = 0; e < kEvents; ++e) {
-        const msg::EventPrediction& ep = le.events()[e];
-        ev[kEventNames[e]] = {{"available", ep.available()},
-                              {"time_to_next_s", finite_or_zero(ep.time_to_next_s())},
-                              {"std_s", finite_or_zero(ep.time_to_next_std_s())}};
+        const EventsView::Countdown& ep = le.events[e];
+        ev[kEventNames[e]] = {{"available", ep.available},
+                              {"time_to_next_s", finite_or_zero(ep.time_to_next_s)},
+                              {"std_s", finite_or_zero(ep.std_s)}};
       }
       l["events"] = ev;
     }
     legs.push_back(l);
   }
   p["legs"] = legs;
-  p["events_locked"] = s.events ? s.events->locked() : false;
+  p["events_locked"] = s.events ? s.events->locked : false;
 
   json sensed = json::array();
   for (const Sensed& e : s.sensed) {

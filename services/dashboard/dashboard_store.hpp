@@ -33,7 +33,7 @@ class DashboardStore {
   // Each takes the sample and its receipt time (CLOCK_MONOTONIC ns). Samples of a subject
   // beyond max_subjects are counted in rejected_subjects(), not stored.
   void add(msg::GaitState&& s, std::int64_t now_ns);
-  void add(msg::GaitEvents&& e, std::int64_t now_ns);
+  void add(const msg::GaitEvents& e, std::int64_t now_ns);
   void add(const msg::SensedGaitEvent& e, std::int64_t now_ns);
   void add(msg::ServiceStatus&& s, std::int64_t now_ns);
 
@@ -60,10 +60,24 @@ class DashboardStore {
     double confidence = 0.0;
     std::string source;
   };
+  /// What a panel shows of a GaitEvents, as plain values: copying a msg::GaitEvents
+  /// default-constructs its nested structs, each registering every type with Fast DDS (G54).
+  struct EventsView {
+    struct Countdown {
+      bool available = false;
+      double time_to_next_s = 0.0, std_s = 0.0;
+    };
+    struct Leg {
+      double phase = 0.0;
+      Countdown events[4];
+    };
+    bool locked = false;
+    Leg legs[2];
+  };
   struct Slot {
     std::optional<msg::GaitState> state;  // optional: fastddsgen default constructors are slow
     std::int64_t state_receipt_ns = 0;
-    std::optional<msg::GaitEvents> events;
+    std::optional<EventsView> events;
     std::int64_t events_receipt_ns = 0;
     std::deque<AngleSample> angles;  // the last ~1.5 s of measured angles (from the GaitStates)
     std::deque<Sensed> sensed;       // the last few foot-sensor events

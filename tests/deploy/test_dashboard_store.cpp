@@ -92,10 +92,69 @@ TEST(DashboardStore, PanelHasPredictionAndTheLastSecondOfMeasuredAngles) {
   const auto& pr = p["predicted"];
   ASSERT_EQ(pr["t_s"].size(), 41u);
   for (int c = 0; c < 6; ++c) {
-    // At h = 0 the trajectory passes through the state's angle (eq. 32-34's integration constant).
-    EXPECT_NEAR(pr["deg"][c][20].get<double>(), (0.1 * (c + 1)) * 57.29577951308232, 1e-6);
+    // At h = 0 the trajectory passes through the state's angle (eq. 32-34's integration constant),
+    // at the plotted resolution of 0.01 deg (G54).
+    EXPECT_NEAR(pr["deg"][c][20].get<double>(), (0.1 * (c + 1)) * 57.29577951308232, 0.005);
     EXPECT_GT(pr["std_deg"][c][40].get<double>(), 0.0);
     EXPECT_GT(pr["std_deg"][c][0].get<double>(), 0.0);
+  }
+}
+
+/// Plotted angles and times are sent at 0.01 deg and 1 ms (G54), so the frame stays small.
+TEST(DashboardStore, PlottedValuesAtDisplayResolution) {
+  const svc::LoadedModel m = loaded();
+  DashboardStore store(m, {}, {});
+  const std::int64_t t0 = 100 * kS;
+  for (int k = 0; k < 60; ++k) store.add(state_with_angles(m, "a", t0 + k * 10'000'000 + 1234, 0.0123457 * k), t0);
+  const nlohmann::json p = store.subject("a", t0);
+  ASSERT_FALSE(p["predicted"].is_null());
+  auto on_grid = [](const nlohmann::json& v, double step) {
+    const double q = v.get<double>() / step;
+    return std::abs(q - std::round(q)) < 1e-6;
+  };
+  std::size_t checked = 0;
+  for (const char* key : {"deg", "std_deg"}) {
+    for (const auto& channel : p["predicted"][key]) {
+      for (const auto& v : channel) checked += on_grid(v, 0.01) ? 1 : (ADD_FAILURE() << key << " " << v, 0);
+    }
+  }
+  for (const auto& channel : p["measured"]["deg"]) {
+    for (const auto& v : channel) checked += on_grid(v, 0.01) ? 1 : (ADD_FAILURE() << "measured " << v, 0);
+  }
+  for (const auto& v : p["predicted"]["t_s"]) EXPECT_TRUE(on_grid(v, 0.001)) << v;
+  EXPECT_EQ(checked, 2u * 6 * 41 + 6 * p["measured"]["t_s"].size());
+}
+
+/// Phases, countdowns with their sigma and the lock come from the GaitEvents as received.
+TEST(DashboardStore, CountdownsAndPhasesOfBothLegsAsReceived) {
+  DashboardStore store(loaded(), {}, {});
+  msg::GaitEvents e;
+  e.subject_id("a");
+  e.locked(true);
+  for (int leg = 0; leg < 2; ++leg) {
+    e.legs()[leg].phase(0.25 + 0.5 * leg);
+    for (int k = 0; k < 4; ++k) {
+      msg::EventPrediction& ep = e.legs()[leg].events()[k];
+      ep.available(k != 1);
+      ep.time_to_next_s(0.1 * (k + 1) + leg);
+      ep.time_to_next_std_s(0.01 * (k + 1) + 0.1 * leg);
+    }
+  }
+  store.add(e, kS);
+  const nlohmann::json p = store.subject("a", kS);
+  ASSERT_FALSE(p.is_null());
+  EXPECT_TRUE(p["events_locked"].get<bool>());
+  const char* names[] = {"IC", "FF", "HO", "TO"};
+  for (int leg = 0; leg < 2; ++leg) {
+    const auto& l = p["legs"][leg];
+    EXPECT_EQ(l["name"], leg == 0 ? "left" : "right");
+    EXPECT_DOUBLE_EQ(l["phase"].get<double>(), 0.25 + 0.5 * leg);
+    for (int k = 0; k < 4; ++k) {
+      const auto& ev = l["events"][names[k]];
+      EXPECT_EQ(ev["available"].get<bool>(), k != 1);
+      EXPECT_DOUBLE_EQ(ev["time_to_next_s"].get<double>(), 0.1 * (k + 1) + leg);
+      EXPECT_DOUBLE_EQ(ev["std_s"].get<double>(), 0.01 * (k + 1) + 0.1 * leg);
+    }
   }
 }
 
