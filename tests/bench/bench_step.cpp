@@ -1,9 +1,12 @@
 // gaitcast-bench: per-step cost of estimate + predict on a synthetic walk at 100 Hz.
 // BM_Step/<formulation>/m:<m>/N:<N> reports, besides Google Benchmark's mean, the per-step
 // percentiles p50_us, p99_us and max_us (user counters), measured around every single step.
+// BM_Trajectory/<predict|predict_angles>: the dashboard's trajectory of one estimate (G52, G54),
+// 41 horizons in [-1, 1] s, with the same percentiles per trajectory.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -116,7 +119,42 @@ void BM_Step(benchmark::State& state, MheFormulation formulation, int m, int N) 
   state.counters["vars"] = formulation == MheFormulation::Full ? (N + 1) * (m + 3) : m + 3;
 }
 
+void BM_Trajectory(benchmark::State& state, bool angles_only) {
+  Fixture& f = fixture();
+  auto model = f.model(10);
+  GaitEstimator est(model, EstimatorConfig{});
+  const Predictor pred(*model);
+  std::size_t i = 0;
+  for (; i < 200; ++i) est.step(f.walk[i]);
+  const GaitEstimate& e = est.estimate();
+  HorizonPrediction hp;
+  std::array<SignalPrediction, kChannels> angles;
+  std::vector<double> us;
+  us.reserve(100000);
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = -20; k <= 20; ++k) {
+      if (angles_only) {
+        pred.predict_angles(e, f.angles[i], k * 0.05, angles);
+      } else {
+        pred.predict(e, f.angles[i], k * 0.05, hp);
+      }
+      benchmark::DoNotOptimize(angles);
+      benchmark::DoNotOptimize(hp);
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  state.counters["p50_us"] = percentile(us, 0.50);
+  state.counters["p99_us"] = percentile(us, 0.99);
+  state.counters["max_us"] = percentile(us, 1.0);
+}
+
 int register_all() {
+  for (bool angles_only : {false, true}) {
+    const std::string name = std::string("BM_Trajectory/") + (angles_only ? "predict_angles" : "predict");
+    benchmark::RegisterBenchmark(name.c_str(), BM_Trajectory, angles_only)->Unit(benchmark::kMicrosecond)->Iterations(3000);
+  }
   for (MheFormulation f : {MheFormulation::Condensed, MheFormulation::Full}) {
     for (int m : {0, 5, 10, 15}) {
       for (int N : {1, 5, 10, 20}) {
