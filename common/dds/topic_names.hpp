@@ -15,5 +15,8 @@ inline constexpr const char* kGaitEventsTopic = "gaitcast/gait_events";
 inline constexpr const char* kHorizonRequestTopic = "gaitcast/horizon/request";
 inline constexpr const char* kHorizonReplyTopic = "gaitcast/horizon/reply";
 inline constexpr const char* kServiceStatusTopic = "gaitcast/service_status";
+/// Decimated copies of gait_state and gait_events for viewers (docs/method.md G55).
+inline constexpr const char* kGaitStateMonitorTopic = "gaitcast/monitor/gait_state";
+inline constexpr const char* kGaitEventsMonitorTopic = "gaitcast/monitor/gait_events";
 
 }  // namespace gaitcast::dds

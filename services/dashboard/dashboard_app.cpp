@@ -49,12 +49,16 @@ DashboardApp::DashboardApp(const DashboardConfig& config, svc::ServiceContext& c
   participant_ = dds::Participant::create(svc::participant_config(config.common, "gaitcast-dashboard"));
   // Each callback only copies the sample into the store under its mutex (reader.hpp's rule).
   // gait_state and gait_events with the sensor QoS (best effort, keep last), and no joint_state
-  // reader: a viewer adds no repairs or extra sends to the services' chain (G53).
-  state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateTopic);
+  // reader: a viewer adds no repairs or extra sends to the services' chain (G53). By default
+  // their decimated monitor copies, so the 100 Hz topics have no extra reader at all (G55).
+  const bool monitor = config.topics == "monitor";
+  state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(
+      participant_, monitor ? dds::kGaitStateMonitorTopic : dds::kGaitStateTopic);
   state_reader_ = std::make_unique<dds::Reader<msg::GaitStatePubSubType>>(
       *state_topic_, dds::StreamKind::kSensor,
       [this](msg::GaitState&& s, const dds::fdds::SampleInfo&) { store_->add(std::move(s), runtime::mono_ns()); });
-  events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsTopic);
+  events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(
+      participant_, monitor ? dds::kGaitEventsMonitorTopic : dds::kGaitEventsTopic);
   events_reader_ = std::make_unique<dds::Reader<msg::GaitEventsPubSubType>>(
       *events_topic_, dds::StreamKind::kSensor,
       [this](msg::GaitEvents&& e, const dds::fdds::SampleInfo&) { store_->add(e, runtime::mono_ns()); });

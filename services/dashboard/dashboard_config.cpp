@@ -17,6 +17,11 @@ void add_keys(runtime::ConfigSchema& s, DashboardConfig& c) {
   s.add_double("dashboard.update_hz", &c.update_hz, 10.0, 60.0, "Hz", "Server-sent event rate of /events");
   s.add_double("dashboard.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s",
                "Forget a subject after this long without any sample");
+  runtime::StringRule topics;
+  topics.choices = {"monitor", "full"};
+  s.add_string("dashboard.topics", &c.topics, topics,
+               "monitor: the services' decimated gaitcast/monitor/gait_state and gait_events (G55, no extra reader on the "
+               "100 Hz topics); full: gait_state and gait_events themselves");
   s.add_int("dashboard.max_subjects", &c.max_subjects, 1, 1024, "subjects", "Subjects shown at once (more are counted, not shown)");
 }
 

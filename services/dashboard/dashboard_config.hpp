@@ -22,6 +22,8 @@ struct DashboardConfig {
   double update_hz = 15.0;           ///< server-sent event rate
   double subject_timeout_s = 10.0;   ///< forget a subject after this long without any sample
   int max_subjects = 64;
+  /// G55: "monitor" reads the services' decimated gaitcast/monitor/* topics, "full" the 100 Hz ones.
+  std::string topics = "monitor";
 };
 
 void add_keys(runtime::ConfigSchema& s, DashboardConfig& c);

@@ -45,6 +45,12 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   state_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateTopic);
   state_writer_ = std::make_unique<dds::Writer<msg::GaitStatePubSubType>>(*state_topic_, dds::StreamKind::kEstimate);
   shared_.publish = [w = state_writer_.get()](const msg::GaitState& s) { return w->write(s) == dds::WriteStatus::kOk; };
+  if (config_.monitor_hz > 0.0) {
+    monitor_topic_ = std::make_unique<dds::Topic<msg::GaitStatePubSubType>>(participant_, dds::kGaitStateMonitorTopic);
+    monitor_writer_ = std::make_unique<dds::Writer<msg::GaitStatePubSubType>>(*monitor_topic_, dds::StreamKind::kEstimate);
+    shared_.monitor_hz = config_.monitor_hz;
+    shared_.publish_monitor = [w = monitor_writer_.get()](const msg::GaitState& s) { w->write(s); };
+  }
 
   int workers = config_.workers;
   if (workers == 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

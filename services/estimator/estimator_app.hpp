@@ -62,6 +62,8 @@ class EstimatorApp {
   std::unique_ptr<svc::StatusPublisher> status_;
   std::unique_ptr<dds::Topic<msg::GaitStatePubSubType>> state_topic_;
   std::unique_ptr<dds::Writer<msg::GaitStatePubSubType>> state_writer_;
+  std::unique_ptr<dds::Topic<msg::GaitStatePubSubType>> monitor_topic_;    // G55
+  std::unique_ptr<dds::Writer<msg::GaitStatePubSubType>> monitor_writer_;
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<dds::Topic<msg::JointStatePubSubType>> joint_topic_;
   std::unique_ptr<dds::Topic<msg::SensedGaitEventPubSubType>> event_topic_;

@@ -27,6 +27,9 @@ void add_keys(runtime::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_double("estimator.takeover_hold_s", &c.takeover_hold_s, 0.0, 60.0, "s",
                "With dds.ownership = exclusive: publish a subject only once locked this long (G32), so a returning "
                "primary does not displace the standby's stream with an unconverged estimate");
+  s.add_double("estimator.monitor_hz", &c.monitor_hz, 0.0, 100.0, "Hz",
+               "Rate of each subject's decimated copy on gaitcast/monitor/gait_state, for viewers such as the "
+               "dashboard (G55); 0 = off");
   s.add_double("estimator.subject_timeout_s", &c.subject_timeout_s, 1.0, 86400.0, "s", "Forget a subject after this long without samples");
   runtime::StringRule id;
   id.max_length = dds::kMaxIdLength;

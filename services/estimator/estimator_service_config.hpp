@@ -36,6 +36,8 @@ struct EstimatorServiceConfig {
   /// G32, with dds.ownership = exclusive only: a subject's states are withheld until it has
   /// been locked this long, s. 0..60.
   double takeover_hold_s = 1.0;
+  /// G55: each subject's states also go to gaitcast/monitor/gait_state at this rate, Hz (0 = off).
+  double monitor_hz = 25.0;
   std::vector<std::string> shard_subjects;  ///< serve only these ids (content filter); empty = all
   std::string shard_pattern;     ///< or ids matching this SQL LIKE pattern ('%' any, '_' one char)
   /// Sensed gait events further than this from the subject's newest JointState stamp are

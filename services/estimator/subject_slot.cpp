@@ -13,7 +13,8 @@ SubjectSlot::SubjectSlot(std::string subject_id, SharedContext& shared)
     : id_(std::move(subject_id)),
       shared_(shared),
       inbox_(std::max<std::size_t>(1, shared.inbox_depth)),
-      events_(std::max<std::size_t>(1, shared.event_inbox_depth)) {
+      events_(std::max<std::size_t>(1, shared.event_inbox_depth)),
+      monitor_(shared.publish_monitor ? shared.monitor_hz : 0.0) {
   out_.subject_id(id_);
   out_.model_id(shared_.model_id);
 }
@@ -364,6 +365,7 @@ void SubjectSlot::publish(const GaitEstimate& est, const Vector6& angle, std::ui
     shared_.withheld.fetch_add(1, std::memory_order_relaxed);
   } else if (shared_.publish(out_)) {
     shared_.published.fetch_add(1, std::memory_order_relaxed);
+    if (monitor_.due(meta.stamp_ns)) shared_.publish_monitor(out_);  // G55
   } else {
     shared_.publish_failures.fetch_add(1, std::memory_order_relaxed);
   }

@@ -29,6 +29,7 @@
 
 #include "svc/conversions.hpp"
 #include "runtime/latency_stats.hpp"
+#include "runtime/monitor_decimator.hpp"
 #include "svc/reject_reason.hpp"
 #include "estimation/estimator.hpp"
 #include "estimation/predictor.hpp"
@@ -53,6 +54,9 @@ struct SharedContext {
   std::atomic<std::uint64_t> withheld{0};  ///< states not written before the takeover (G32)
   /// Writes a GaitState (thread-safe); false when the write failed.
   std::function<bool(const msg::GaitState&)> publish;
+  /// G55: writes the decimated copy on gaitcast/monitor/gait_state (empty: off).
+  std::function<void(const msg::GaitState&)> publish_monitor;
+  double monitor_hz = 0.0;
   svc::ReasonCounters reasons;
   runtime::LatencyStats latency;
   std::atomic<std::uint64_t> gaps{0}, missing{0}, decimated{0}, overruns{0}, dropped{0}, published{0},
@@ -171,6 +175,7 @@ class SubjectSlot {
   bool have_reference_ = false, in_episode_ = false;
   int conforming_run_ = 0;
   bool bridging_ = false;  // currently publishing predicted states
+  runtime::MonitorDecimator monitor_;  // G55
   Eigen::MatrixXd scratch_;
   HorizonPrediction horizon_;
 

@@ -37,6 +37,10 @@ PredictionApp::PredictionApp(const PredictionConfig& config, svc::ServiceContext
   status_ = std::make_unique<svc::StatusPublisher>(participant_, "prediction", config_.common.instance);
   events_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsTopic);
   events_writer_ = std::make_unique<dds::Writer<msg::GaitEventsPubSubType>>(*events_topic_, dds::StreamKind::kEstimate);
+  if (config_.monitor_hz > 0.0) {
+    monitor_topic_ = std::make_unique<dds::Topic<msg::GaitEventsPubSubType>>(participant_, dds::kGaitEventsMonitorTopic);
+    monitor_writer_ = std::make_unique<dds::Writer<msg::GaitEventsPubSubType>>(*monitor_topic_, dds::StreamKind::kEstimate);
+  }
   request_topic_ = std::make_unique<dds::Topic<msg::HorizonRequestPubSubType>>(participant_, dds::kHorizonRequestTopic);
   reply_topic_ = std::make_unique<dds::Topic<msg::HorizonReplyPubSubType>>(participant_, dds::kHorizonReplyTopic);
   replier_ = std::make_unique<Replier>(*request_topic_, *reply_topic_,
@@ -133,7 +137,7 @@ void PredictionApp::handle_state(StateItem& item) {
       reasons_.add(svc::Reason::kSubjectLimit);
       return;
     }
-    it = tracks_.emplace(std::string(id), Track{item.writer, 0, 0}).first;
+    it = tracks_.emplace(std::string(id), Track{item.writer, 0, 0, 0, runtime::MonitorDecimator(config_.monitor_hz)}).first;
   } else if (it->second.writer != item.writer) {
     // A restarted (or moved) estimator: its seq starts again.
     ctx_.log->info("subject {}: estimates now come from another estimator instance", id);
@@ -185,6 +189,7 @@ void PredictionApp::handle_state(StateItem& item) {
   events_msg_.publish_mono_ns(now);
   if (events_writer_->write(events_msg_) == dds::WriteStatus::kOk) {
     ++events_published_;
+    if (monitor_writer_ && track.monitor.due(s.stamp_ns())) monitor_writer_->write(events_msg_);  // G55
   } else {
     ++publish_failures_;
   }

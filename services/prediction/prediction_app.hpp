@@ -27,6 +27,7 @@
 #include "prediction/subject_store.hpp"
 #include "prediction/transit_delay.hpp"
 #include "runtime/bounded_queue.hpp"
+#include "runtime/monitor_decimator.hpp"
 #include "runtime/rate_limited_log.hpp"
 
 namespace gaitcast::prediction {
@@ -51,6 +52,7 @@ class PredictionApp {
     std::uint64_t last_seq = 0;
     std::uint64_t last_joint_seq = 0;  // of the last state used, across writers (G32 item 4)
     std::uint64_t events_seq = 0;
+    runtime::MonitorDecimator monitor{0.0};  // G55
   };
 
   /// Per-subject transit of the states (G34): from one writer, reset when another takes over.
@@ -95,6 +97,8 @@ class PredictionApp {
   std::unique_ptr<svc::StatusPublisher> status_;
   std::unique_ptr<dds::Topic<msg::GaitEventsPubSubType>> events_topic_;
   std::unique_ptr<dds::Writer<msg::GaitEventsPubSubType>> events_writer_;
+  std::unique_ptr<dds::Topic<msg::GaitEventsPubSubType>> monitor_topic_;    // G55
+  std::unique_ptr<dds::Writer<msg::GaitEventsPubSubType>> monitor_writer_;
   std::unique_ptr<dds::Topic<msg::HorizonRequestPubSubType>> request_topic_;
   std::unique_ptr<dds::Topic<msg::HorizonReplyPubSubType>> reply_topic_;
   std::unique_ptr<Replier> replier_;

@@ -16,6 +16,9 @@ void add_keys(runtime::ConfigSchema& s, PredictionConfig& c) {
   s.add_int("prediction.request_workers", &c.request_workers, 1, 16, "threads", "Threads answering horizon requests");
   s.add_int("prediction.ownership_strength", &c.common.ownership_strength, 0, 2147483647, "",
             "With dds.ownership = exclusive: this instance's strength; the primary the higher, its standby lower (G32)");
+  s.add_double("prediction.monitor_hz", &c.monitor_hz, 0.0, 100.0, "Hz",
+               "Rate of each subject's decimated copy on gaitcast/monitor/gait_events, for viewers such as the "
+               "dashboard (G55); 0 = off");
   s.add_int("prediction.queue_depth", &c.queue_depth, 16, 65536, "samples", "Queued states or requests before the oldest is dropped");
 }
 

@@ -23,6 +23,7 @@ struct PredictionConfig {
   double event_grace = 0.1;     ///< cycles, for the grace rule
   int request_workers = 1;      ///< threads answering horizon requests
   int queue_depth = 1024;       ///< queued states / requests before the oldest is dropped
+  double monitor_hz = 25.0;     ///< G55: rate of gaitcast/monitor/gait_events per subject, Hz (0 = off)
 };
 
 void add_keys(runtime::ConfigSchema& schema, PredictionConfig& config);

@@ -75,7 +75,8 @@ def start_dashboard(args, b, model, common, log_path):
     # log level info: its "serving http://127.0.0.1:PORT/" line says the port it got.
     prio = ["chrt", "--idle", "0"] if args.dashboard_idle else ["nice", "-n", str(args.dashboard_nice)]
     cmd = (prio + [f"{b}/gaitcast-dashboard", "--model", model, "--port", "0"]
-           + common[:common.index("--log-level")] + ["--log-level", "info"])
+           + common[:common.index("--log-level")] + ["--log-level", "info"]
+           + [a for kv in args.dashboard_set for a in ("--set", kv)])
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=loopback_env())
     deadline = time.monotonic() + 20
     port = None
@@ -313,6 +314,8 @@ def main():
                         "--repeats times in this run: each case's latency and the medians side by side")
     p.add_argument("--repeats", type=int, default=3, help="pairs of cases of --dashboard-cost")
     p.add_argument("--dashboard-nice", type=int, default=10, help="nice of the dashboard")
+    p.add_argument("--dashboard-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="extra dashboard setting, e.g. dashboard.topics=full (repeatable)")
     p.add_argument("--dashboard-no-client", action="store_true",
                    help="no /events client: the dashboard only reads DDS (no frames built)")
     p.add_argument("--dashboard-idle", action="store_true",

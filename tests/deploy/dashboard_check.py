@@ -47,9 +47,9 @@ def fresh(panel):
     ages = panel["age_s"]  # -1 = none received yet
     return (st.get("locked") and all(0 <= ages[k] < 0.5 for k in ("gait_state", "gait_events"))
             and panel.get("events_locked")
-            and panel["predicted"] is not None and len(panel["measured"]["t_s"]) >= 40
-            # the measured series must already span what the checks below expect (> 0.8 s):
-            # 40 points at 50 Hz are only 0.78 s (a fresh-clone run failed on that)
+            and panel["predicted"] is not None and len(panel["measured"]["t_s"]) >= 25
+            # the measured series (the monitor topic's 25 Hz, G55) must already span what the
+            # checks below expect (> 0.8 s); a count alone did not (a fresh-clone run failed on that)
             and panel["measured"]["t_s"][0] < -0.8)
 
 

@@ -20,6 +20,7 @@ gaitcast_add_test(test_estimator_synth SOURCES test_estimator_synth.cpp)
 gaitcast_add_test(test_conformance_monitor SOURCES test_conformance_monitor.cpp)
 gaitcast_add_test(test_predictor SOURCES test_predictor.cpp)
 gaitcast_add_test(test_transit_delay SOURCES test_transit_delay.cpp)  # header-only, no DDS (G34)
+gaitcast_add_test(test_monitor_decimator SOURCES test_monitor_decimator.cpp LIBS gaitcast_runtime)  # G55
 target_include_directories(test_transit_delay PRIVATE ${PROJECT_SOURCE_DIR}/services)
 gaitcast_add_test(test_validation_metrics SOURCES test_validation_metrics.cpp LIBS gaitcast_validation)
 gaitcast_add_test(test_loso SOURCES test_loso.cpp LIBS gaitcast_validation)
