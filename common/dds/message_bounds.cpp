@@ -26,6 +26,8 @@ static_assert(extent_of<decltype(std::declval<msg::GaitState&>().event_phase_off
 static_assert(extent_of<decltype(std::declval<msg::GaitState&>().sensed_event_age_s())>() ==
               msg::LEG_COUNT * msg::EVENT_COUNT);
 static_assert(extent_of<decltype(std::declval<msg::GaitState&>().sensed_stride_s())>() == msg::LEG_COUNT);
+static_assert(extent_of<decltype(std::declval<msg::GaitState&>().sensed_report_age_s())>() ==
+              msg::LEG_COUNT * msg::EVENT_COUNT);
 // The covariance bound is the upper triangle of the largest state, n = MAX_MODES + 3.
 static_assert(msg::MAX_COVARIANCE == (msg::MAX_MODES + 3) * (msg::MAX_MODES + 4) / 2);
 

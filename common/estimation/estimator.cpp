@@ -104,6 +104,7 @@ void GaitEstimator::reset() {
   est_.x(kIdxV) = std::clamp(1.0 / model_->stats().stride_time_mean_s, lower_(kIdxV), upper_(kIdxV));
   est_.x(kIdxDs) = std::clamp(0.5, lower_(kIdxDs), upper_(kIdxDs));
   est_.P = Eigen::MatrixXd::Identity(n_, n_);
+  publish_sensed();  // G16: the configured sensor kinds are known before any report
 }
 
 void GaitEstimator::start_from(double t_s, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov) {

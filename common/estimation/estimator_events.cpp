@@ -1,8 +1,9 @@
-// Sensed gait events as measurements (paper §VI; docs/method.md G8, G9, G11, G13, G15): screening,
+// Sensed gait events as measurements (paper §VI; docs/method.md G8, G9, G11, G13, G15, G16): screening,
 // the innovation gate, the arrival-cost update, and the model's own forecasts checked against
 // the events when they come.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "estimation/estimator.hpp"
 
@@ -26,6 +27,10 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
     verdict = sensed_.screen(ev, last_t_, est_.v());
   }
   if (verdict == EventVerdict::Accepted) verdict = fuse_event(ev);
+  // G16: whatever was made of it, a reported event happened; the predictor keeps it out of the past.
+  if (verdict == EventVerdict::Accepted || verdict == EventVerdict::Inconsistent || verdict == EventVerdict::NotTracking) {
+    sensed_.note_report(ev, have_last_ ? last_t_ : std::numeric_limits<double>::quiet_NaN());
+  }
   sensed_.count(verdict);
   est_.sensed_events_used = sensed_.used();
   publish_sensed();

@@ -176,6 +176,23 @@ void fuse_sensed_timing(const SensedTiming& st, GaitEvent ev, double t_now, Even
   et.std_s = std::sqrt(var_model * var_timer / (var_model + var_timer));
 }
 
+/// G16: an event the leg's sensor reports but has not reported since the leg's last reported IC
+/// (nor any later event of that stance) has not happened: this stride's occurrence is not before
+/// t_now. Clamped, not conditioned: the calibrated sigma is too wide for a truncated normal's mean.
+void keep_unreported_event_ahead(const SensedTiming& st, GaitEvent ev, double v, double t_now, EventTiming& et) {
+  constexpr auto kIC = static_cast<std::size_t>(GaitEvent::IC);
+  const auto k = static_cast<std::size_t>(ev);
+  if (ev == GaitEvent::IC || !st.reports[k] || !st.reports[kIC] || !(v > 0.0)) return;
+  const double ic = st.reported_s[kIC], stride = 1.0 / v;
+  if (!std::isfinite(ic) || !(t_now - ic < stride)) return;
+  for (std::size_t later = k; later < static_cast<std::size_t>(kEvents); ++later)  // reported this stance
+    if (std::isfinite(st.reported_s[later]) && st.reported_s[later] >= ic) return;
+  double mu = et.at_s;
+  if (mu - stride > ic) mu -= stride;  // the forecast passed this stride's event and wrapped
+  et.at_s = std::max(t_now, mu);
+  et.time_to_s = et.at_s - t_now;
+}
+
 }  // namespace
 
 void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPrediction& out) const {
@@ -214,7 +231,9 @@ void Predictor::predict_events(const GaitEstimate& est, EventRule rule, EventPre
       }
       et.std_s = model_.calibration().event[static_cast<std::size_t>(ev)] *
                  std::sqrt(c2 * (quad(est, g.data()) + model_.event_noise_variance(ev) / (v * v)));
-      fuse_sensed_timing(est.sensed_timing[static_cast<std::size_t>(leg)], ev, est.t_s, et);
+      const SensedTiming& st = est.sensed_timing[static_cast<std::size_t>(leg)];
+      fuse_sensed_timing(st, ev, est.t_s, et);
+      keep_unreported_event_ahead(st, ev, v, est.t_s, et);
     }
   }
 }

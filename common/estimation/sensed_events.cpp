@@ -93,15 +93,24 @@ void SensedEventTracker::accept(const EventObservation& ev, double residual, dou
   const double centre = definition_[leg][kind];
   off += rate * ev.confidence * (wrap_cycle(residual - centre) - (off - centre));
   off = std::clamp(off, centre - cfg_.timing_max_cycles, centre + cfg_.timing_max_cycles);
-  refused_n_[leg][kind] = 0;
+  refused_n_[kind] = 0;
+}
+
+void SensedEventTracker::note_report(const EventObservation& ev, double newest_t_s) {
+  if (!std::isfinite(ev.t_s)) return;
+  if (std::isfinite(newest_t_s) && (ev.t_s < newest_t_s - cfg_.max_age_s || ev.t_s > newest_t_s + cfg_.max_lead_s)) return;
+  double& last = reported_t_[static_cast<std::size_t>(ev.leg)][static_cast<std::size_t>(ev.event)];
+  if (std::isfinite(last) && ev.t_s <= last) return;
+  last = ev.t_s;
+  reports_[static_cast<std::size_t>(ev.event)] = true;
 }
 
 bool SensedEventTracker::refuse(const EventObservation& ev, double residual) {
   // G15: IC is the phase origin and TO the load's end; only FF/HO differ in definition by lab.
   if (ev.event != GaitEvent::FF && ev.event != GaitEvent::HO) return false;
-  const auto leg = static_cast<std::size_t>(ev.leg), kind = static_cast<std::size_t>(ev.event);
-  auto& ring = refused_[leg][kind];
-  int& n = refused_n_[leg][kind];
+  const auto kind = static_cast<std::size_t>(ev.event);
+  auto& ring = refused_[kind];
+  int& n = refused_n_[kind];
   if (n == kDefinitionEvents) std::rotate(ring.begin(), ring.begin() + 1, ring.end());
   else ++n;
   ring[static_cast<std::size_t>(n - 1)] = residual;
@@ -113,10 +122,12 @@ bool SensedEventTracker::refuse(const EventObservation& ev, double residual) {
   for (double r : ring)
     if (std::abs(wrap_cycle(r - residual) - mean) > 0.5 * cfg_.gate_min_cycles) return false;
   const double centre = wrap_cycle(residual + mean);
-  definition_[leg][kind] = centre;
-  redefined_[leg][kind] = true;
-  offset_[leg][kind] = centre;
-  offset_events_[leg][kind] = std::max(offset_events_[leg][kind], kDefinitionEvents);
+  for (std::size_t l = 0; l < definition_.size(); ++l) {
+    definition_[l][kind] = centre;
+    redefined_[l][kind] = true;
+    offset_[l][kind] = centre;
+    offset_events_[l][kind] = std::max(offset_events_[l][kind], kDefinitionEvents);
+  }
   n = 0;
   return true;
 }
@@ -150,12 +161,14 @@ void SensedEventTracker::reset() {
   for (auto& leg : offset_events_) leg.fill(0);
   for (auto& leg : forecast_err_) leg.fill(ForecastErrors{});
   counts_.fill(0);
+  reports_ = cfg_.reports;
 }
 
 void SensedEventTracker::restart() {
   for (auto& leg : last_t_) leg.fill(kNaN);
+  for (auto& leg : reported_t_) leg.fill(kNaN);
   for (auto& leg : forecast_) leg.fill(Forecast{});
-  for (auto& leg : refused_n_) leg.fill(0);
+  refused_n_.fill(0);
   intervals_.fill(0);
 }
 
@@ -176,6 +189,8 @@ SensedTiming SensedEventTracker::timing(Leg leg) const {
   SensedTiming t;
   const auto l = static_cast<std::size_t>(leg);
   t.last_s = last_t_[l];
+  t.reported_s = reported_t_[l];
+  t.reports = reports_;
   for (std::size_t k = 0; k < t.forecast_bias_s.size(); ++k) {
     const ForecastErrors& e = forecast_err_[l][k];
     if (e.n < kForecastMinErrors) continue;

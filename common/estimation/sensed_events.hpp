@@ -44,6 +44,10 @@ struct SensedTiming {
   /// kind; NaN until kForecastMinErrors such errors are known.
   std::array<double, kEvents> forecast_bias_s{kNoTime, kNoTime, kNoTime, kNoTime};
   std::array<double, kEvents> forecast_sd_s{kNoTime, kNoTime, kNoTime, kNoTime};
+  /// G16: last reported stamp per kind, used or not (refused by the gate, before lock-on).
+  std::array<double, kEvents> reported_s{kNoTime, kNoTime, kNoTime, kNoTime};
+  /// G16: kinds this subject's sensor reports (configured, or reported on either leg).
+  std::array<bool, kEvents> reports{};
   static constexpr double kNoTime = std::numeric_limits<double>::quiet_NaN();
 };
 constexpr double kForecastLeadS = 0.2;  ///< G13: the lead at which forecasts are checked (Fig. 6's)
@@ -66,6 +70,9 @@ struct SensedEventConfig {
   /// G13: the sensor's own timing precision (sd, s; a foot switch sampled at 100-200 Hz with
   /// debounce), part of every observed forecast error but not of the model's.
   double sensor_sd_s = 0.005;
+  /// G16: kinds the deployed sensor reports, known before its first report of them (an insole:
+  /// all four). A kind reported on either leg is added on its own.
+  std::array<bool, kEvents> reports{};
 };
 /// Throws std::invalid_argument naming the field.
 void validate(const SensedEventConfig& cfg);
@@ -86,11 +93,15 @@ class SensedEventTracker {
   /// false IC in between) is not a stride duration (G11).
   void accept(const EventObservation& ev, double residual, double v = 0.0);
   /// An event the innovation gate refused (G8), with its residual as in accept(). When the last
-  /// kDefinitionEvents refused FF (or HO) events of that leg (none used in between) lie within
-  /// gate_min_cycles / 2 of their mean, the kind is re-based there and true is returned (G15:
-  /// the sensor defines this event elsewhere in the stride than the training lab).
+  /// kDefinitionEvents refused FF (or HO) events, of either leg and with none of that kind used
+  /// in between, lie within gate_min_cycles / 2 of their mean, the kind is re-based there on both
+  /// legs and true is returned (G15: the sensor defines this event elsewhere in the stride than
+  /// the training lab; one sensor, one definition for both feet).
   bool refuse(const EventObservation& ev, double residual);
   void count(EventVerdict v) { ++counts_[static_cast<int>(v)]; }
+  /// G16: the sensor reported this event (used, refused by the gate, or before lock-on): it
+  /// happened, whatever the estimator made of it. Stale, early or out-of-order stamps are ignored.
+  void note_report(const EventObservation& ev, double newest_t_s);
   /// True once an event of this leg and kind has been used.
   bool has_sensed(Leg leg, GaitEvent ev) const {
     return offset_events_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)] > 0;
@@ -124,11 +135,15 @@ class SensedEventTracker {
  private:
   SensedEventConfig cfg_;
   std::array<std::array<double, kEvents>, kLegs> last_t_{};  // NaN = none yet
+  std::array<std::array<double, kEvents>, kLegs> reported_t_{};  // G16; NaN = none yet
+  std::array<bool, kEvents> reports_{};  // G16
   Offsets offset_{};
   Offsets definition_{};  // G15: the centre of each offset's G9 bound (0 unless re-based)
   std::array<std::array<bool, kEvents>, kLegs> redefined_{};
-  std::array<std::array<std::array<double, kDefinitionEvents>, kEvents>, kLegs> refused_{};  // residuals, oldest first
-  std::array<std::array<int, kEvents>, kLegs> refused_n_{};  // refused in a row since the last used one
+  // G15, both feet pooled (one sensor, one definition): residuals, oldest first, and how many
+  // in a row since the last used one of that kind.
+  std::array<std::array<double, kDefinitionEvents>, kEvents> refused_{};
+  std::array<int, kEvents> refused_n_{};
   std::array<std::array<int, kEvents>, kLegs> offset_events_{};  // events behind each offset
   static constexpr int kIntervals = 5;
   std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1

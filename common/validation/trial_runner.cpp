@@ -49,7 +49,10 @@ InputMode parse_input_mode(const std::string& text) {
 TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_ptr<const GaitModel>& model,
                    const TrialRunConfig& cfg) {
   const Trial& trial = truth.trial();
-  GaitEstimator est(model, cfg.estimator);
+  EstimatorConfig est_cfg = cfg.estimator;
+  // G16: as a deployment configures its sensor (sensed_events.kinds), the simulated one's kinds are known.
+  for (GaitEvent e : cfg.event_sensor.events) est_cfg.sensed.reports[static_cast<std::size_t>(e)] = true;
+  GaitEstimator est(model, est_cfg);
   const Predictor pred(*model, cfg.predictor);
   TrialRun out;
   ModelRun& run = out.run;

@@ -97,6 +97,11 @@ void add_keys(runtime::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_double("sensed_events.stride_cv", &e.stride_cv, 1e-3, 1.0, "", "Stride-to-stride variation of v behind the event-interval measurement (G8)");
   s.add_double("sensed_events.timing_rate", &e.timing_rate, 0.0, 1.0, "", "Weight of each event in the subject's timing offset (G9)");
   s.add_double("sensed_events.timing_max_cycles", &e.timing_max_cycles, 0.0, 0.3, "cycles", "Bound of the timing offsets (G9)");
+  runtime::StringRule kind;
+  kind.choices = {"IC", "FF", "HO", "TO"};
+  s.add_string_list("sensed_events.kinds", &c.sensed_kinds, kEvents, kind,
+                    "Kinds the foot sensors report (an insole: IC,FF,HO,TO), known before their first report (G16); "
+                    "kinds reported are added on their own");
 }
 
 void validate(EstimatorServiceConfig& c) {
@@ -108,6 +113,8 @@ void validate(EstimatorServiceConfig& c) {
     if (ch == '\'') throw runtime::ConfigError("config key 'shard.pattern' must not contain quotes");
   }
   c.mhe.formulation = parse_formulation(c.mhe_formulation);
+  c.mhe.sensed.reports = {};
+  for (const std::string& k : c.sensed_kinds) c.mhe.sensed.reports[static_cast<std::size_t>(*parse_event(k))] = true;  // choices checked it
   c.mhe.sample_time_s = 1.0 / c.rate_hz;
   try {
     gaitcast::validate(c.mhe);

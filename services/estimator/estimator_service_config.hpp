@@ -47,6 +47,8 @@ struct EstimatorServiceConfig {
   int event_inbox_depth = 16;    ///< queued sensed events per subject before the oldest is dropped
   EstimatorConfig mhe;           ///< mhe.sensed: the sensed_events.* keys (G8, G9)
   std::string mhe_formulation = "condensed";
+  /// G16: the kinds the subjects' foot sensors report (sensed_events.kinds), to mhe.sensed.reports.
+  std::vector<std::string> sensed_kinds;
 };
 
 void add_keys(runtime::ConfigSchema& schema, EstimatorServiceConfig& config);

@@ -199,8 +199,13 @@ void to_msg(const GaitEstimate& est, const Vector6& angle_rad, std::uint8_t angl
       const auto k = static_cast<std::size_t>(leg * kEvents + e);
       out.sensed_forecast_bias_s()[k] = st.forecast_bias_s[static_cast<std::size_t>(e)];
       out.sensed_forecast_sd_s()[k] = st.forecast_sd_s[static_cast<std::size_t>(e)];
+      out.sensed_report_age_s()[k] = est.t_s - st.reported_s[static_cast<std::size_t>(e)];  // G16
     }
   }
+  std::uint8_t kinds = 0;  // one set of kinds per sensor: both legs carry the same
+  for (int e = 0; e < kEvents; ++e)
+    if (est.sensed_timing[0].reports[static_cast<std::size_t>(e)]) kinds = static_cast<std::uint8_t>(kinds | (1u << e));
+  out.sensed_kinds(kinds);
 }
 
 std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate& est,
@@ -231,7 +236,8 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
       !both_or_neither(m.sensed_stride_s(), m.sensed_stride_std_s()) ||
       !nan_or_within(m.sensed_forecast_bias_s(), -kMaxForecastErrorS, kMaxForecastErrorS) ||
       !nan_or_within(m.sensed_forecast_sd_s(), 0.0, kMaxForecastErrorS) ||
-      !both_or_neither(m.sensed_forecast_bias_s(), m.sensed_forecast_sd_s())) {
+      !both_or_neither(m.sensed_forecast_bias_s(), m.sensed_forecast_sd_s()) ||
+      !nan_or_within(m.sensed_report_age_s(), -1.0, kMaxEventAgeS) || m.sensed_kinds() >= (1u << kEvents)) {
     return Reason::kImplausible;
   }
   est.x.resize(n);
@@ -271,6 +277,8 @@ std::optional<Reason> from_msg(const msg::GaitState& m, int modes, GaitEstimate&
       est.sensed_timing[l].last_s[static_cast<std::size_t>(e)] = -m.sensed_event_age_s()[k];  // est.t_s = 0
       est.sensed_timing[l].forecast_bias_s[static_cast<std::size_t>(e)] = m.sensed_forecast_bias_s()[k];  // G13
       est.sensed_timing[l].forecast_sd_s[static_cast<std::size_t>(e)] = m.sensed_forecast_sd_s()[k];
+      est.sensed_timing[l].reported_s[static_cast<std::size_t>(e)] = -m.sensed_report_age_s()[k];  // G16
+      est.sensed_timing[l].reports[static_cast<std::size_t>(e)] = (m.sensed_kinds() >> e) & 1u;
     }
     est.sensed_timing[l].stride_s = m.sensed_stride_s()[l];
     est.sensed_timing[l].stride_std_s = m.sensed_stride_std_s()[l];

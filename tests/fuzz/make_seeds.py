@@ -130,6 +130,8 @@ def gait_state(modes, v=0.9, s_l=12.3, locked=True, mode=3, offsets=(0.01, 0.0, 
     c.put("2d", *stride_std)             # sensed_stride_std_s
     c.put("8d", *forecast_bias)          # sensed_forecast_bias_s [leg * 4 + event] (G13)
     c.put("8d", *forecast_sd)            # sensed_forecast_sd_s
+    c.put("8d", *ages)                   # sensed_report_age_s (G16)
+    c.put("B", 0b1001)                   # sensed_kinds: IC, TO
     return c.payload()
 
 

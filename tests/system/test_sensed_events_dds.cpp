@@ -149,6 +149,10 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersEventsAreAtLeast
     EXPECT_TRUE(std::isfinite(on.states.back().sensed_forecast_bias_s()[static_cast<std::size_t>(k)])) << k;
     EXPECT_TRUE(std::isfinite(on.states.back().sensed_forecast_sd_s()[static_cast<std::size_t>(k)])) << k;
   }
+  // G16: the sensor's kinds (IC and TO, seen on the stream) and its reports reach the predictors.
+  EXPECT_EQ(on.states.back().sensed_kinds(), 0b1001u);
+  for (int k : {0, 3, 4, 7}) EXPECT_TRUE(std::isfinite(on.states.back().sensed_report_age_s()[static_cast<std::size_t>(k)])) << k;
+  EXPECT_EQ(off.states.back().sensed_kinds(), 0u);
   int compared = 0;
   for (const auto& ev : on.events) {
     auto it = by_seq.find(ev.state_seq());
@@ -158,7 +162,8 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersEventsAreAtLeast
     std::uint8_t valid = 0;
     ASSERT_FALSE(svc::from_msg(*it->second, model.modes(), est, angle, valid).has_value());
     // Set here from the wire, not trusted from from_msg: that is the copy under test (G9
-    // offsets, G11 sensed timing relative to the state's time, est.t_s = 0, G13 forecast errors).
+    // offsets, G11 sensed timing relative to the state's time, est.t_s = 0, G13 forecast errors,
+    // G16 reports).
     for (int leg = 0; leg < kLegs; ++leg) {
       const auto l = static_cast<std::size_t>(leg);
       for (int e = 0; e < kEvents; ++e) {
@@ -167,6 +172,8 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersEventsAreAtLeast
         est.sensed_timing[l].last_s[static_cast<std::size_t>(e)] = -it->second->sensed_event_age_s()[k];
         est.sensed_timing[l].forecast_bias_s[static_cast<std::size_t>(e)] = it->second->sensed_forecast_bias_s()[k];
         est.sensed_timing[l].forecast_sd_s[static_cast<std::size_t>(e)] = it->second->sensed_forecast_sd_s()[k];
+        est.sensed_timing[l].reported_s[static_cast<std::size_t>(e)] = -it->second->sensed_report_age_s()[k];  // G16
+        est.sensed_timing[l].reports[static_cast<std::size_t>(e)] = (it->second->sensed_kinds() >> e) & 1u;
       }
       est.sensed_timing[l].stride_s = it->second->sensed_stride_s()[l];
       est.sensed_timing[l].stride_std_s = it->second->sensed_stride_std_s()[l];

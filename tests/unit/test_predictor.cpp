@@ -230,5 +230,52 @@ TEST(Predictor, SensedTimingShiftsAndFusesEventTimes) {
   EXPECT_NEAR(fused.legs[0][0].std_s, ic.std_s, 1e-12);
 }
 
+/// G16: an event the leg's sensor reports but has not reported since the leg's IC is not past.
+TEST(Predictor, AnEventTheSensorHasNotReportedIsNotPast) {
+  const GaitModel model = testing::make_random_model(0, 5, 2);  // mean-only: s_TO = 0.63
+  const Predictor pred(model, PredictorConfig{EventRule::Grace, 0.1});
+  GaitEstimate e = make_estimate(model, 1.0, 7.80, 0.5);  // left phase 0.80: past TO
+  EventPrediction base, ep;
+  pred.predict_events(e, base);
+  ASSERT_NEAR(base.legs[0][3].time_to_s, 0.83, 1e-12);  // the next stride's (EventRules)
+  SensedTiming& st = e.sensed_timing[0];
+  st.reports = {true, false, true, true};  // an insole without FF
+  st.reported_s[0] = e.t_s - 0.80;         // this stride's IC, reported
+  pred.predict_events(e, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.0, 1e-12);  // TO not reported yet: due now, not in 0.83 s
+  EXPECT_NEAR(ep.legs[0][3].at_s, e.t_s, 1e-12);
+  EXPECT_NEAR(ep.legs[1][3].at_s, base.legs[1][3].at_s, 1e-12);  // the other leg untouched
+  e.x(kIdxSl) = 7.65;  // grace: overdue by 0.02 s, but not reported: not in the past either
+  st.reported_s[0] = e.t_s - 0.65;
+  pred.predict_events(e, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.0, 1e-12);
+  e.x(kIdxSl) = 7.60;  // ahead anyway: unchanged
+  st.reported_s[0] = e.t_s - 0.60;
+  pred.predict_events(e, ep);
+  EXPECT_NEAR(ep.legs[0][3].time_to_s, 0.03, 1e-12);
+  e.x(kIdxSl) = 7.80;
+  st.reported_s[0] = e.t_s - 0.80;
+  const auto unchanged = [&](const char* why) {
+    pred.predict_events(e, ep);
+    for (int k = 1; k < kEvents; ++k)
+      EXPECT_NEAR(ep.legs[0][static_cast<std::size_t>(k)].at_s, base.legs[0][static_cast<std::size_t>(k)].at_s, 1e-12)
+          << why << ", event " << k;
+  };
+  st.reported_s[3] = e.t_s - 0.17;  // this stride's TO was reported
+  unchanged("TO reported");
+  st.reported_s[3] = SensedTiming::kNoTime;
+  st.reported_s[0] = e.t_s - 1.05;  // the last IC more than a stride ago: it was missed
+  unchanged("IC a stride ago");
+  st.reported_s[0] = SensedTiming::kNoTime;
+  unchanged("no IC yet");
+  st.reported_s[0] = e.t_s - 0.80;
+  st.reports[0] = false;  // a sensor without IC has no stride to anchor the rule
+  unchanged("IC not reported by the sensor");
+  // HO was missed but TO came after it: the stance is over, HO is not held at now.
+  st.reports = {true, false, true, true};
+  st.reported_s[3] = e.t_s - 0.17;
+  unchanged("HO missed, TO reported");
+}
+
 }  // namespace
 }  // namespace gaitcast

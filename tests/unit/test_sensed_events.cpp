@@ -189,7 +189,9 @@ TEST(SensedEvents, AgreeingRefusedEventsAreTheSensorsDefinition) {
   EXPECT_NEAR(tr.offset(L, GaitEvent::HO), -0.25, 1e-3);
   for (int k = 0; k < 40; ++k) tr.accept({60.0 + k, L, GaitEvent::HO}, 0.45);  // 0.65 past the centre: -0.35
   EXPECT_NEAR(tr.offset(L, GaitEvent::HO), -0.20 - cfg.timing_max_cycles, 1e-9);
-  EXPECT_EQ(tr.offset(Leg::Right, GaitEvent::HO), 0.0);  // per leg
+  // One sensor, one definition: the right foot was re-based too; G9 then adapts each leg alone.
+  EXPECT_TRUE(tr.redefined(Leg::Right, GaitEvent::HO));
+  EXPECT_NEAR(tr.offset(Leg::Right, GaitEvent::HO), -0.20, 1e-9);
   // Across the wrap: -0.48 and 0.47 are 0.05 cycles apart.
   EXPECT_FALSE(tr.refuse({1.0, Leg::Right, GaitEvent::FF}, -0.48));
   EXPECT_FALSE(tr.refuse({2.0, Leg::Right, GaitEvent::FF}, 0.47));
