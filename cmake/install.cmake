@@ -45,6 +45,7 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/services/examples/controller_example.py
         DESTINATION ${GAITCAST_DATA_DIR}/examples COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/profiles/local.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/exo-labpc.xml
               ${PROJECT_SOURCE_DIR}/deploy/profiles/discovery-server.xml ${PROJECT_SOURCE_DIR}/deploy/profiles/secure.xml
+              ${PROJECT_SOURCE_DIR}/deploy/profiles/exo-labpc.sysctl.conf
         DESTINATION ${GAITCAST_DATA_DIR}/profiles COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/config/ DESTINATION ${GAITCAST_DATA_DIR}/config COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/systemd/env/ DESTINATION ${GAITCAST_DATA_DIR}/env COMPONENT runtime)

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -103,6 +104,25 @@ std::vector<std::string> non_loopback_reasons(const fdds::DomainParticipantQos& 
   return reasons;
 }
 
+std::uint64_t kernel_send_buffer_max() {
+  std::ifstream in("/proc/sys/net/core/wmem_max");
+  std::uint64_t bytes = 0;
+  return (in >> bytes) ? bytes : 0;
+}
+
+std::vector<std::string> capped_send_buffers(const fdds::DomainParticipantQos& qos, std::uint64_t kernel_max) {
+  std::vector<std::string> out;
+  if (kernel_max == 0) return out;
+  for (const auto& descriptor : qos.transport().user_transports) {
+    auto socket = std::dynamic_pointer_cast<rtps::SocketTransportDescriptor>(descriptor);
+    if (socket && socket->sendBufferSize > kernel_max) {
+      out.push_back("sendBufferSize " + std::to_string(socket->sendBufferSize) + " > net.core.wmem_max " +
+                    std::to_string(kernel_max));
+    }
+  }
+  return out;
+}
+
 Ownership ownership_from_environment() {
   const char* env = std::getenv("GAITCAST_DDS_OWNERSHIP");
   if (env == nullptr || *env == '\0' || std::string(env) == "shared") return Ownership::kShared;
@@ -157,6 +177,13 @@ Participant::Participant(const ParticipantConfig& config) : config_(config) {
     EPROSIMA_LOG_WARNING(GAITCAST_DDS, msg.str());
   }
 
+  // G35: a capped send buffer fills on a stalled link before the device queue does, and then
+  // same-host peers (same socket) lose samples and announcements too.
+  for (const auto& capped : capped_send_buffers(qos_, kernel_send_buffer_max())) {
+    EPROSIMA_LOG_WARNING(GAITCAST_DDS, "participant '" << config_.name << "': " << capped
+                                           << ": the kernel caps it; raise net.core.wmem_max "
+                                              "(deploy/profiles/exo-labpc.sysctl.conf, docs/method.md G35)");
+  }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(config_.domain_id),
                                              qos_, nullptr, fdds::StatusMask::none());
   if (participant_ == nullptr) {

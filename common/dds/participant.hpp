@@ -93,6 +93,12 @@ fdds::DomainParticipantQos loopback_participant_qos(
 /// networked profile is in use.
 std::vector<std::string> non_loopback_reasons(const fdds::DomainParticipantQos& qos);
 
+/// The kernel's cap on a socket's send buffer (net.core.wmem_max), bytes; 0 when unknown.
+std::uint64_t kernel_send_buffer_max();
+/// The UDP/TCP transports of `qos` asking for a send buffer above `kernel_max`, which the kernel
+/// silently caps (docs/method.md G35). Empty when every request fits or kernel_max is 0.
+std::vector<std::string> capped_send_buffers(const fdds::DomainParticipantQos& qos, std::uint64_t kernel_max);
+
 /// Owns one DomainParticipant with one default Publisher and Subscriber.
 ///
 /// Create it with Participant::create(); topics, writers and readers keep a shared_ptr to it,

@@ -36,6 +36,14 @@
     buffer is dropped (the reliable protocol repairs it) instead of blocking. The services write
     synchronously, so a blocking send on a stalled link (a Wi-Fi driver holding frames while it
     retries) would stop the estimator's 100 Hz loop.
+  - sendBufferSize 4 MiB (G35): all of a participant's datagrams leave through one socket, to the
+    other host and to same-host peers alike. On a stalled link the device queue holds the
+    datagrams and each counts against the socket until sent; with Linux's default buffer
+    (212992 bytes) the socket filled within about 2 s and the estimator's datagrams to its
+    same-host bridge and observers, announcements included, were dropped as well: the bridge
+    then dropped the estimator when its lease ran out and stopped sending it joint states. With
+    4 MiB the device queue fills first and drops its own packets. The kernel caps the request at
+    net.core.wmem_max: install exo-labpc.sysctl.conf (the services warn when it caps).
   - leaseDuration 3 s / announcements every 1 s (defaults 20 s / 3 s): a restarted or
     unplugged peer is noticed within seconds, which matters on a device worn by a person.
 -->
@@ -45,6 +53,7 @@
       <transport_descriptor>
         <transport_id>gaitcast_udp_exo</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
         <maxInitialPeersRange>16</maxInitialPeersRange>
         <non_blocking_send>true</non_blocking_send>
         <interfaceWhiteList><address>${GAITCAST_EXO_IP}</address></interfaceWhiteList>
@@ -52,6 +61,7 @@
       <transport_descriptor>
         <transport_id>gaitcast_udp_labpc</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
         <maxInitialPeersRange>16</maxInitialPeersRange>
         <non_blocking_send>true</non_blocking_send>
         <interfaceWhiteList><address>${GAITCAST_LABPC_IP}</address></interfaceWhiteList>

@@ -81,6 +81,11 @@ TEST(DeployProfiles, ExoLabpcIsUnicastWithBothHostsAsPeers) {
     EXPECT_EQ(udp->maxInitialPeersRange, 16u);
     // G33: a stalled link drops datagrams instead of blocking the services' write().
     EXPECT_TRUE(udp->non_blocking_send);
+    // G35: the socket holds more than a device queue, so a stalled link drops at the device and
+    // same-host peers, which share this socket, still get every datagram and announcement.
+    EXPECT_EQ(udp->sendBufferSize, 4194304u);
+    EXPECT_TRUE(capped_send_buffers(qos, 4194304).empty());
+    EXPECT_EQ(capped_send_buffers(qos, 212992).size(), 1u);  // Debian's default net.core.wmem_max
     // Both hosts are 127.0.0.1 here; a LocatorList keeps one copy of equal locators.
     EXPECT_EQ(addresses(qos.wire_protocol().builtin.initialPeersList),
               std::vector<std::string>{"127.0.0.1"});

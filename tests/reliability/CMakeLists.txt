@@ -12,7 +12,7 @@ target_link_libraries(gaitcast-soak-client PRIVATE gaitcast_svc gaitcast_validat
 add_executable(gaitcast-link-probe link_probe.cpp)
 target_link_libraries(gaitcast-link-probe PRIVATE gaitcast_svc gaitcast::client CLI11::CLI11)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-# ~31 s; root only (exit 77 skipped otherwise). Serial: seven DDS processes in two namespaces.
+# ~36 s; root only (exit 77 skipped otherwise). Serial: seven DDS processes in two namespaces.
 # Not in sanitizer builds: it asserts rates, latencies and flat RSS, which ASan's slowdown and
 # quarantine change; the normal build, which CI runs, tests them.
 if(GAITCAST_SANITIZE STREQUAL "none" AND NOT GAITCAST_FUZZ)

@@ -7,9 +7,10 @@ with the exo-labpc profile: encoder-bridge + estimator + an observer (gaitcast-l
 --states) in "exo", the prediction service + a controller (gaitcast-link-probe --events
 --client) in "labpc". This script, run again inside "labpc" (--drive), drops packets on the
 veth with nftables on input at both ends (`numgen random mod 100 < N drop`), in phases:
-clean, 5 % loss, 20 % loss, clean, a 2 s partition (every packet dropped), recovery, and with
---stall a 2 s stalled transmitter on the exo end (tc tbf at 10 kB/s holding every packet) and its
-recovery; then judges
+clean, 5 % loss, 20 % loss, clean, a 2 s partition (every packet dropped), recovery, a 2 s
+stalled transmitter on the exo end (tc tbf at 10 kB/s holding every packet) and its recovery
+(not run with --no-stall, or when net.core.wmem_max is below the profile's send buffer: G35);
+then judges
 the probes' logs against the bounds below and writes OUT/summary.json.
 
     sudo tests/reliability/lossy_link.py --bin build/bin --model MODEL [--out DIR] [--json FILE]
@@ -53,6 +54,12 @@ def outer(args):
     if not os.path.isfile(model):
         print(f"FAIL: model {model} missing")
         return 1
+    if args.stall and wmem_max() < STALL_SEND_BUFFER:
+        # G35: with a capped send buffer the stall fills the estimator's socket and its same-host
+        # peers lose it (docs/reliability.md); that is the host's setting, not the services'.
+        print(f"NOTE: stall phase not run: net.core.wmem_max {wmem_max()} < {STALL_SEND_BUFFER} "
+              "(deploy/profiles/exo-labpc.sysctl.conf)")
+        args.stall = False
     profile = os.path.join(out, "profile.xml")
     subprocess.run([os.path.join(ROOT, "deploy/profiles/render"), os.path.join(ROOT, "deploy/profiles/exo-labpc.xml"),
                     "-o", profile, "-s", f"GAITCAST_EXO_IP={EXO_IP}", "-s", f"GAITCAST_LABPC_IP={LABPC_IP}"], check=True)
@@ -76,7 +83,7 @@ def outer(args):
                          + "".join(f" --set '{s}'" for s in args.prediction_set),
            "--labpc", f"exec '{sys.executable}' '{os.path.abspath(__file__)}' --drive --out '{out}' --probe '{probe}' "
                       f"--exo-ns {name}-exo "
-                      f"--domain {args.domain} --loss-s {args.loss_s}" + (" --stall" if args.stall else "")]
+                      f"--domain {args.domain} --loss-s {args.loss_s}" + ("" if args.stall else " --no-stall")]
     rc = subprocess.run(cmd, env=env).returncode
     if rc == 77:
         print("SKIP: network namespaces unavailable")
@@ -95,6 +102,17 @@ def outer(args):
         return 1
     print(f"PASS: lossy and interrupted link within bounds (logs in {out})")
     return 0
+
+
+STALL_SEND_BUFFER = 4194304  # deploy/profiles/exo-labpc.xml's sendBufferSize (G35)
+
+
+def wmem_max():
+    try:
+        with open("/proc/sys/net/core/wmem_max") as f:
+            return int(f.read())
+    except (OSError, ValueError):
+        return 0
 
 
 def nft(script, exo_ns):
@@ -200,8 +218,8 @@ def main():
     ap.add_argument("--loss-s", type=float, default=6.0, help="seconds of each loss phase")
     ap.add_argument("--timeout", type=float, default=90)
     ap.add_argument("--json", help="copy summary.json here")
-    ap.add_argument("--stall", action="store_true",
-                    help="add the stalled-transmitter phase (not in the ctest: docs/reliability.md, open finding)")
+    ap.add_argument("--no-stall", dest="stall", action="store_false",
+                    help="leave out the stalled-transmitter phase (G35)")
     ap.add_argument("--prediction-set", action="append", default=[], help="--set for the prediction service")
     ap.add_argument("--drive", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--probe", help=argparse.SUPPRESS)

@@ -10,7 +10,7 @@ HORIZON_STALE_MAX_MS = 450.0  # partition start -> horizon replies say estimate_
 OLD_AS_FRESH_MS = 400.0     # a poll calling data this old (since its JointState) "ok" is a violation
 CURRENT_MS = 50.0           # "current": the controller holds data at most this old
 RECOVERY_MAX_MS = 1000.0    # partition end -> current again (issue 13)
-EXO_RATE_MIN = 0.95         # GaitStates on the exo side during the partition, of 100 Hz
+EXO_RATE_MIN = 0.95         # GaitStates on the exo side during the partition and the stall, of 100 Hz
 SERVICE_RATE_MIN_HZ = 95.0  # estimator and bridge "published" counters across an outage (100 Hz)
 MISSED_MAX = 0.05           # estimator steps missing (input gaps) or overrun across an outage
 EXO_GAP_MAX_MS = 60.0       # longest pause between two published GaitStates
@@ -182,8 +182,7 @@ def outage(part, rec, st, ss, polls, hz, rss, v):
                  f"({pr['horizon_stale_after_ms']})")
     if ok_during or hz_ok_during:
         v.append(f"{name}: {ok_during} polls and {hz_ok_during} horizon replies said ok with no data crossing")
-    if part["mode"] == "stall":
-        return pr  # same-host subscribers share the estimator's full socket then (G33)
+    # Same-host subscribers share the estimator's socket: on a stalled link it must not fill (G35).
     if exo["rate_fraction"] < EXO_RATE_MIN or exo["max_gap_ms"] > EXO_GAP_MAX_MS:
         v.append(f"{name}: the exoskeleton side published {exo['states']} states "
                  f"({exo['rate_fraction']} of 100 Hz), longest pause {exo['max_gap_ms']} ms")
