@@ -319,7 +319,8 @@ bool usable(const msg::GaitState& m) { return m.locked() || m.bridging_gap(); }
 void to_msg(const EventPrediction& events, const GaitEstimate& est, std::int64_t stamp_ns,
             msg::GaitEvents& out) {
   for (int leg = 0; leg < kLegs; ++leg) {
-    const double s = est.x(kIdxSl) - (leg == 1 ? est.x(kIdxDs) : 0.0);
+    // The phase counted from the leg's (sensed) IC, as validated (G9): s without sensors.
+    const double s = est.phase_from_ic(static_cast<Leg>(leg));
     auto& legmsg = out.legs()[static_cast<std::size_t>(leg)];
     legmsg.phase(s - std::floor(s));
     for (int e = 0; e < kEvents; ++e) {

@@ -180,6 +180,10 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersEventsAreAtLeast
     }
     EventPrediction want;
     predictor.predict_events(est, want);
+    for (int leg = 0; leg < kLegs; ++leg) {  // the published phase counts from the sensed IC (G9)
+      const double p = est.phase_from_ic(static_cast<Leg>(leg));
+      ASSERT_TRUE(close(ev.legs()[static_cast<std::size_t>(leg)].phase(), p - std::floor(p))) << "state " << ev.state_seq();
+    }
     for (int leg = 0; leg < kLegs; ++leg)
       for (int e = 0; e < kEvents; ++e) {
         const auto& w = want.legs[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];

@@ -88,7 +88,7 @@ struct EventForecast {
   std::int64_t predicted_stamp_ns = 0;
 };
 struct LegEvents {
-  double phase = 0;               ///< s mod 1 of this leg, [0, 1)
+  double phase = 0;               ///< this leg's phase from its (sensed) IC, mod 1, [0, 1): s without a foot sensor
   std::array<EventForecast, kEventCount> events{};
 };
 struct Events {
