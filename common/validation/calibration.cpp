@@ -103,6 +103,38 @@ Collected collect(const Dataset& data, const TrainingConfig& training, const Tri
   return out;
 }
 
+/// G14a: a kind with too few held-out errors (a training lab without it) is not left at 1. With
+/// enough subject-fold errors it gets that factor times the lab-to-subject ratio the other kinds
+/// show; with none, the other kinds' factor. Both geometric means.
+void fill_rare_event_factors(const std::array<Coverage, kEvents>& events, const Collected* by_subject,
+                             const CalibrationConfig& cfg, UncertaintyCalibration* c, std::vector<GaitEvent>* filled) {
+  double log_ratio = 0.0, log_factor = 0.0;
+  int n_ratio = 0, n_factor = 0;
+  std::vector<GaitEvent> rare;
+  for (GaitEvent ev : kAllEvents) {
+    const auto i = static_cast<std::size_t>(ev);
+    if (events[i].n < cfg.min_samples) {
+      rare.push_back(ev);
+      continue;
+    }
+    log_factor += std::log(c->event[i]);
+    ++n_factor;
+    if (by_subject && by_subject->events[i].n >= cfg.min_samples) {
+      log_ratio += std::log(c->event[i] / factor(by_subject->events[i], cfg));
+      ++n_ratio;
+    }
+  }
+  if (n_factor == 0) return;  // nothing learned for any kind: every factor stays 1
+  for (GaitEvent ev : rare) {
+    const auto i = static_cast<std::size_t>(ev);
+    const bool subject_known = by_subject && n_ratio > 0 && by_subject->events[i].n >= cfg.min_samples;
+    const double f = subject_known ? factor(by_subject->events[i], cfg) * std::exp(log_ratio / n_ratio)
+                                   : std::exp(log_factor / n_factor);
+    c->event[i] = std::clamp(f, cfg.min_factor, cfg.max_factor);
+    filled->push_back(ev);
+  }
+}
+
 }  // namespace
 
 CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
@@ -154,6 +186,7 @@ CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfi
     c.event[static_cast<std::size_t>(ev)] = factor(e, cfg);
     c.samples += e.n;
   }
+  fill_rare_event_factors(res.events, events_by_set ? &by_subject : nullptr, cfg, &c, &res.events_filled);
   return res;
 }
 

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "data/trial_io.hpp"
 #include "model/gait_model.hpp"
@@ -20,7 +21,7 @@ struct CalibrationConfig {
   int folds = 5;             ///< subject-grouped folds (at most one per subject); 0 = off
   double target = 0.95;      ///< coverage of the 95 % interval to aim at
   double min_factor = 0.5, max_factor = 20.0;
-  std::int64_t min_samples = 30;  ///< fewer held-out predictions of a kind: its factor stays 1
+  std::int64_t min_samples = 30;  ///< fewer held-out predictions of a kind: filled in from the others (G14a)
   int jobs = 1;
   /// G14: when the trials come from two or more folders (data sets), the event-time factors come
   /// from folds that hold out whole folders instead of whole subjects; false: subjects only (G10).
@@ -34,6 +35,7 @@ struct CalibrationResult {
   std::array<Coverage, kEvents> events{};  ///< held out as events_grouped_by says
   int folds_failed = 0;             ///< folds whose training failed (left out)
   std::string events_grouped_by;    ///< what the event factors' folds held out: "subject" or "data set" (G14)
+  std::vector<GaitEvent> events_filled;  ///< kinds with too few held-out errors, factor filled in (G14a)
 };
 
 /// Trains one model per fold on the other subjects, runs the fold's trials through the

@@ -66,6 +66,9 @@ Command add_train(CLI::App& app) {
                    "95 %% coverage before: angle %.3f velocity %.3f)\n",
                    f.folds, static_cast<long long>(f.samples), f.angle, f.velocity, f.event[0], f.event[1], f.event[2],
                    f.event[3], cal.events_grouped_by.c_str(), f.event_sensor.empty() ? "none" : f.event_sensor.c_str(), cal.angle.fraction(), cal.velocity.fraction());
+      for (GaitEvent e : cal.events_filled)
+        std::fprintf(stderr, "[train] %s: fewer than %lld held-out errors, factor filled in from the other kinds (G14a)\n",
+                     to_string(e), static_cast<long long>(cc.min_samples));
     } else {
       std::fprintf(stderr, "[train] uncertainty NOT calibrated: %s\n", cal.skipped.c_str());
     }

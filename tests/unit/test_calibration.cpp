@@ -3,6 +3,8 @@
 // (both bounds: inflated sigmas fail as surely as optimistic ones), and they survive the model file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -191,6 +193,38 @@ TEST(Calibration, EventFactorsFromFoldsThatHoldOutADataSet) {
   cc.by_data_set = true;
   const Dataset a_only = load_dataset({lab_a.path().string()});
   EXPECT_EQ(calibrate_uncertainty(a_only, tc, TrialRunConfig{}, cc).events_grouped_by, "subject");
+}
+
+// G14a: a training lab that marks no FF/HO (as schreiber2019) leaves the data-set folds without
+// FF/HO errors. Those factors are then the subject folds' times the lab ratio IC and TO show, not 1.
+TEST(Calibration, AKindNoHeldOutLabMarksBorrowsTheOtherKindsLabRatio) {
+  const test::TempFolder lab_a, lab_b;
+  Dataset train = synthetic_lab(lab_a, "labA", 3, 300, 0.0);
+  Dataset b = synthetic_lab(lab_b, "labB", 3, 500, 0.0);
+  for (Trial& t : b.trials)
+    t.events.erase(std::remove_if(t.events.begin(), t.events.end(),
+                                  [](const EventMark& e) { return e.event == GaitEvent::FF || e.event == GaitEvent::HO; }),
+                   t.events.end());
+  train.trials.insert(train.trials.end(), b.trials.begin(), b.trials.end());
+  TrainingConfig tc;
+  tc.modes = 3;
+  CalibrationConfig cc;
+  cc.jobs = 2;
+  const CalibrationResult by_set = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
+  cc.by_data_set = false;
+  const CalibrationResult by_subject = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
+  ASSERT_EQ(by_set.events_grouped_by, "data set");
+  const auto i = [](GaitEvent e) { return static_cast<std::size_t>(e); };
+  ASSERT_LT(by_set.events[i(GaitEvent::FF)].n, cc.min_samples);
+  ASSERT_GE(by_subject.events[i(GaitEvent::FF)].n, cc.min_samples);
+  ASSERT_GE(by_set.events[i(GaitEvent::IC)].n, cc.min_samples);
+  EXPECT_EQ(by_set.events_filled, (std::vector<GaitEvent>{GaitEvent::FF, GaitEvent::HO}));
+  EXPECT_TRUE(by_subject.events_filled.empty());
+  const auto& fs = by_set.factors.event;
+  const auto& fu = by_subject.factors.event;
+  const double ratio = std::sqrt(fs[i(GaitEvent::IC)] / fu[i(GaitEvent::IC)] * fs[i(GaitEvent::TO)] / fu[i(GaitEvent::TO)]);
+  for (GaitEvent e : {GaitEvent::FF, GaitEvent::HO})
+    EXPECT_NEAR(fs[i(e)], std::clamp(fu[i(e)] * ratio, cc.min_factor, cc.max_factor), 1e-9) << to_string(e);
 }
 
 }  // namespace
