@@ -67,6 +67,8 @@ class GaitEstimator {
   /// Sensed events with this verdict since the subject started.
   std::uint64_t events_counted(EventVerdict v) const { return sensed_.counted(v); }
   std::uint64_t events_rejected() const;
+  /// G17: events counted NotTracking when they came and used at the next lock-on.
+  std::uint64_t events_fused_at_lock_on() const { return sensed_.fused_at_lock_on(); }
 
   /// The condensed window cost at x for the current window (for gradient checks).
   double window_cost(const Eigen::VectorXd& x, Eigen::VectorXd* grad);
@@ -82,6 +84,7 @@ class GaitEstimator {
   void absorb_leaving_sample();
   EventVerdict fuse_event(const EventObservation& ev);
   void publish_sensed();
+  void fuse_held_events();  // G17
   void note_forecasts();
   double measurement_variance(double v) const;
   double grid_cost(double s0, double v, double ds) const;

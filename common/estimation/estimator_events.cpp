@@ -12,7 +12,7 @@ namespace gaitcast {
 std::uint64_t GaitEstimator::events_rejected() const {
   std::uint64_t n = 0;
   for (int v = 1; v < kEventVerdicts; ++v) n += sensed_.counted(static_cast<EventVerdict>(v));
-  return n;
+  return n - sensed_.fused_at_lock_on();  // G17: held, then used
 }
 
 EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
@@ -27,6 +27,7 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
     verdict = sensed_.screen(ev, last_t_, est_.v());
   }
   if (verdict == EventVerdict::Accepted) verdict = fuse_event(ev);
+  if (verdict == EventVerdict::NotTracking) sensed_.hold(ev);  // G17: fused at lock-on if still explained
   // G16: whatever was made of it, a reported event happened; the predictor keeps it out of the past.
   if (verdict == EventVerdict::Accepted || verdict == EventVerdict::Inconsistent || verdict == EventVerdict::NotTracking) {
     sensed_.note_report(ev, have_last_ ? last_t_ : std::numeric_limits<double>::quiet_NaN());
@@ -35,6 +36,22 @@ EventVerdict GaitEstimator::observe_event(const EventObservation& ev) {
   est_.sensed_events_used = sensed_.used();
   publish_sensed();
   return verdict;
+}
+
+void GaitEstimator::fuse_held_events() {
+  // G17: the lock-on solved the start-up buffer, so its state explains the reports stamped inside
+  // it: they are screened (as if current) and gated like any other; each stays counted NotTracking.
+  const double t_first = init_buffer_.empty() ? est_.t_s : init_buffer_.front().t_s;
+  for (const EventObservation& ev : sensed_.take_held()) {
+    if (ev.t_s < t_first || ev.t_s > est_.t_s) continue;
+    // FF and HO differ between labs (G15): one used now would reset G15's run of refusals.
+    if (ev.event != GaitEvent::IC && ev.event != GaitEvent::TO) continue;
+    if (sensed_.screen(ev, ev.t_s, est_.v()) == EventVerdict::Accepted && fuse_event(ev) == EventVerdict::Accepted) {
+      sensed_.count_fused_at_lock_on();
+    }
+  }
+  est_.sensed_events_used = sensed_.used();
+  publish_sensed();
 }
 
 void GaitEstimator::publish_sensed() {

@@ -159,6 +159,7 @@ void GaitEstimator::initialize_from_buffer() {
   publish_current(window_.back().t_s);
   conformance_.restart_window();
   est_.conforming = true;
+  fuse_held_events();
 }
 
 }  // namespace gaitcast

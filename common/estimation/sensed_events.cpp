@@ -161,10 +161,24 @@ void SensedEventTracker::reset() {
   for (auto& leg : offset_events_) leg.fill(0);
   for (auto& leg : forecast_err_) leg.fill(ForecastErrors{});
   counts_.fill(0);
+  fused_at_lock_on_ = 0;
   reports_ = cfg_.reports;
 }
 
+void SensedEventTracker::hold(const EventObservation& ev) {
+  if (held_n_ == kHeld) std::rotate(held_.begin(), held_.begin() + 1, held_.end());
+  else ++held_n_;
+  held_[held_n_ - 1] = ev;
+}
+
+std::vector<EventObservation> SensedEventTracker::take_held() {
+  std::vector<EventObservation> out(held_.begin(), held_.begin() + static_cast<std::ptrdiff_t>(held_n_));
+  held_n_ = 0;
+  return out;
+}
+
 void SensedEventTracker::restart() {
+  held_n_ = 0;
   for (auto& leg : last_t_) leg.fill(kNaN);
   for (auto& leg : reported_t_) leg.fill(kNaN);
   for (auto& leg : forecast_) leg.fill(Forecast{});

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "vocabulary/gait_types.hpp"
 
@@ -99,6 +100,14 @@ class SensedEventTracker {
   /// the training lab; one sensor, one definition for both feet).
   bool refuse(const EventObservation& ev, double residual);
   void count(EventVerdict v) { ++counts_[static_cast<int>(v)]; }
+  /// G17: a report that came before lock-on (counted NotTracking) is kept, the newest kHeld, until
+  /// lock-on, when the estimator fuses those its start-up buffer explains (fused_at_lock_on()).
+  void hold(const EventObservation& ev);
+  /// The held reports in arrival order; clears them.
+  std::vector<EventObservation> take_held();
+  void count_fused_at_lock_on() { ++fused_at_lock_on_; }
+  std::uint64_t fused_at_lock_on() const { return fused_at_lock_on_; }
+  static constexpr std::size_t kHeld = 8;
   /// G16: the sensor reported this event (used, refused by the gate, or before lock-on): it
   /// happened, whatever the estimator made of it. Stale, early or out-of-order stamps are ignored.
   void note_report(const EventObservation& ev, double newest_t_s);
@@ -125,7 +134,8 @@ class SensedEventTracker {
   /// from the sensed IC and TO offsets in proportion to its model phase (G9). `model_phase` is
   /// the model's mean s_ev per kind (IC = 0).
   Offsets offsets(const std::array<double, kEvents>& model_phase) const;
-  std::uint64_t used() const { return counts_[0]; }
+  /// Events used: accepted when they came, or held and fused at lock-on (G17).
+  std::uint64_t used() const { return counts_[0] + fused_at_lock_on_; }
   std::uint64_t counted(EventVerdict v) const { return counts_[static_cast<int>(v)]; }
   /// A new subject: forgets history, offsets and counts.
   void reset();
@@ -137,6 +147,9 @@ class SensedEventTracker {
   std::array<std::array<double, kEvents>, kLegs> last_t_{};  // NaN = none yet
   std::array<std::array<double, kEvents>, kLegs> reported_t_{};  // G16; NaN = none yet
   std::array<bool, kEvents> reports_{};  // G16
+  std::array<EventObservation, kHeld> held_{};  // G17, the newest held_n_
+  std::size_t held_n_ = 0;
+  std::uint64_t fused_at_lock_on_ = 0;
   Offsets offset_{};
   Offsets definition_{};  // G15: the centre of each offset's G9 bound (0 unless re-based)
   std::array<std::array<bool, kEvents>, kLegs> redefined_{};

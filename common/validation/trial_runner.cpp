@@ -185,6 +185,7 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
     }
   }
   score_events(scored, trial_index, has, snaps, out.warmup_end_s, run);
+  if (const auto n = est.events_fused_at_lock_on()) run.sensed_events["fused_at_lock_on"] += static_cast<std::int64_t>(n);  // G17: of not_tracking
   run.reinitializations = static_cast<std::int64_t>(est.estimate().reinitializations);
   run.trials_never_locked = ever_locked ? 0 : 1;
   return out;

@@ -178,6 +178,7 @@ void EstimatorApp::account_events(bool final_counts) {
     }
     if (now.clock_mismatch > 0) text += ", clock_mismatch " + std::to_string(now.clock_mismatch);
     if (now.malformed > 0) text += ", malformed " + std::to_string(now.malformed);
+    if (now.fused_at_lock_on > 0) text += " (" + std::to_string(now.fused_at_lock_on) + " of not_tracking fused at lock-on)";
     ctx_.log->info("subject {}: sensed events {}{}", id, text, final_counts ? " (final)" : "");
     logged = now;
   }

@@ -172,6 +172,7 @@ void SubjectSlot::on_sample(const msg::JointState& js, std::int64_t receipt_ns) 
   }
   const GaitEstimate& est = estimator_->estimate();
   if (est.reinitialized) shared_.reinitializations.fetch_add(1, std::memory_order_relaxed);
+  count_fused_at_lock_on();
   check_half_cycle_jump(est, stamp);
   svc::StateMeta meta;
   meta.joint_seq = seq;

@@ -92,8 +92,10 @@ class SubjectSlot {
   struct EventCounts {
     std::array<std::uint64_t, kEventVerdicts> verdict{};
     std::uint64_t clock_mismatch = 0, malformed = 0;
+    std::uint64_t fused_at_lock_on = 0;  ///< G17: of verdict[NotTracking], used at the next lock-on
     bool operator==(const EventCounts& o) const {
-      return verdict == o.verdict && clock_mismatch == o.clock_mismatch && malformed == o.malformed;
+      return verdict == o.verdict && clock_mismatch == o.clock_mismatch && malformed == o.malformed &&
+             fused_at_lock_on == o.fused_at_lock_on;
     }
   };
   EventCounts event_counts() const;
@@ -118,6 +120,7 @@ class SubjectSlot {
   /// A sensed event: placed on the subject's clock, checked (G30) and given to observe_event().
   void on_event(const msg::SensedGaitEvent& ev);
   void count_event(EventVerdict v);
+  void count_fused_at_lock_on();  // G17
   void reject(svc::Reason r) { shared_.reasons.add(r); }
   /// Masks channels whose angle is stuck while others move (see Reason::kFrozenChannel).
   void mask_frozen_channels(std::int64_t stamp_ns);
@@ -180,7 +183,7 @@ class SubjectSlot {
   HorizonPrediction horizon_;
 
   std::array<std::atomic<std::uint64_t>, kEventVerdicts> event_verdicts_{};
-  std::atomic<std::uint64_t> event_clock_mismatch_{0}, event_malformed_{0};
+  std::atomic<std::uint64_t> event_clock_mismatch_{0}, event_malformed_{0}, event_fused_at_lock_on_{0};
   EventCounts logged_events_;
 
   std::atomic<std::int64_t> last_receipt_{0};

@@ -52,11 +52,21 @@ void SubjectSlot::on_event(const msg::SensedGaitEvent& ev) {
   count_event(estimator_->observe_event(obs));
 }
 
+void SubjectSlot::count_fused_at_lock_on() {
+  // G17: reports held before lock-on and used by it; they were counted not_tracking when they came.
+  const std::uint64_t now = estimator_->events_fused_at_lock_on();
+  const std::uint64_t before = event_fused_at_lock_on_.load(std::memory_order_relaxed);
+  if (now <= before) return;
+  event_fused_at_lock_on_.store(now, std::memory_order_relaxed);
+  shared_.events_used.fetch_add(now - before, std::memory_order_relaxed);
+}
+
 SubjectSlot::EventCounts SubjectSlot::event_counts() const {
   EventCounts c;
   for (std::size_t i = 0; i < c.verdict.size(); ++i) c.verdict[i] = event_verdicts_[i].load(std::memory_order_relaxed);
   c.clock_mismatch = event_clock_mismatch_.load(std::memory_order_relaxed);
   c.malformed = event_malformed_.load(std::memory_order_relaxed);
+  c.fused_at_lock_on = event_fused_at_lock_on_.load(std::memory_order_relaxed);
   return c;
 }
 

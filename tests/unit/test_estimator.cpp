@@ -260,6 +260,49 @@ TEST(Estimator, EventMeasurementRefusedWhenNotTracking) {
   EXPECT_EQ(est.events_rejected(), 1u);
 }
 
+/// G17: a foot switch whose IC comes 0.05 cycles after the model's. Its reports during the
+/// start-up are held and fused at lock-on, so the phase counted from the sensed IC is right from
+/// lock-on instead of from the next IC; a false report among them is still refused by the gate.
+TEST(Estimator, ReportsBeforeLockOnAreFusedAtLockOn) {
+  auto model = test_model(3);
+  const Eigen::VectorXd xs = Eigen::VectorXd::Constant(3, 0.2);
+  const auto w = make_model_walk(*model, xs, 1.0, 100.0, [](double) { return 1.0; }, 0.0, 0.5, 0.3, 5);
+  constexpr double kLabIc = 0.05;  // cycles after the model's IC
+  struct AtLockOn {
+    double phase_err = 1.0;
+    std::uint64_t fused = 0, used = 0, not_tracking = 0;
+  };
+  auto run = [&](bool report_during_startup) {
+    GaitEstimator est(model, EstimatorConfig{});
+    AtLockOn r;
+    for (std::size_t i = 1; i < w.samples.size(); ++i) {
+      const double t = w.samples[i].t_s;
+      const bool locked = est.estimate().locked();
+      for (Leg leg : {Leg::Left, Leg::Right}) {
+        const auto& s = leg == Leg::Left ? w.s_l : w.s_r;
+        if ((report_during_startup || locked) && std::floor(s[i] - kLabIc) > std::floor(s[i - 1] - kLabIc))
+          est.observe_event({t, leg, GaitEvent::IC});
+      }
+      if (report_during_startup && !locked && std::abs(t - 0.25) < 1e-6) est.observe_event({t, Leg::Right, GaitEvent::IC});  // false
+      est.step(w.samples[i]);
+      if (!locked && est.estimate().locked()) {
+        r.phase_err = std::abs(phase_error(est.estimate().phase_from_ic(Leg::Left), w.s_l[i] - kLabIc));
+        r.fused = est.events_fused_at_lock_on();
+        r.used = est.estimate().sensed_events_used;
+        r.not_tracking = est.events_counted(EventVerdict::NotTracking);
+      }
+    }
+    return r;
+  };
+  const AtLockOn held = run(true), later = run(false);
+  EXPECT_EQ(held.not_tracking, 3u);  // left IC at 0.05 s, false right IC at 0.25 s, right IC at 0.55 s
+  EXPECT_EQ(held.fused, 2u);         // the false one is refused
+  EXPECT_EQ(held.used, 2u);
+  EXPECT_LT(held.phase_err, 0.015);
+  EXPECT_EQ(later.fused, 0u);
+  EXPECT_GT(later.phase_err, 0.03);  // the model's own IC until the next sensed one
+}
+
 /// G16: a reported event happened, whether the estimator used it, refused it or was not locked
 /// on yet; stale and out-of-order stamps do not count. The configured kinds are known up front.
 TEST(Estimator, EveryReportedEventHappenedUsedOrNot) {
