@@ -32,6 +32,7 @@ struct SensorRun {
   std::vector<msg::GaitEvents> events;
   std::int64_t t0_ns = 0;  // CLOCK_MONOTONIC of the bridge's tick 0
   std::optional<msg::ServiceStatus> estimator_status;
+  std::string estimator_log;
 };
 
 bridge::BridgeConfig walk_config(bool sensor) {
@@ -77,6 +78,7 @@ SensorRun run_walk(bool sensor) {
   estimator->signal(SIGTERM);
   EXPECT_EQ(estimator->wait(10s), std::optional<int>(0)) << estimator->log();
   EXPECT_EQ(prediction->wait(10s), std::optional<int>(0)) << prediction->log();
+  run.estimator_log = estimator->log();
   // Tick 0's time from any state: stamp = due(joint_seq - 1) - filter delay (joint_pipeline.hpp).
   const auto pipelines = bridge::make_pipelines(walk_config(sensor));
   if (!run.states.empty()) {
@@ -129,6 +131,8 @@ TEST(SensedEventsDds, SimulatedFootSensorIsUsedAndTheControllersEventsAreAtLeast
   ASSERT_TRUE(on.estimator_status.has_value());
   EXPECT_NE(on.estimator_status->detail().to_string().find("sensed events used"), std::string::npos)
       << on.estimator_status->detail().to_string();
+  // G17: the walk's first reports come before lock-on; the service counts those used at lock-on.
+  EXPECT_NE(on.estimator_log.find("of not_tracking fused at lock-on"), std::string::npos) << on.estimator_log;
 
   // The prediction service predicts from the GaitState's offsets (G9): its events equal the
   // core predictor on the state as received, and some offsets are non-zero.
