@@ -229,7 +229,12 @@ SensedTiming SensedEventTracker::timing(Leg leg) const {
   for (int i = 0; i < n; ++i) sq += std::pow(ring[static_cast<std::size_t>(i)] - mean, 2);
   // Until three intervals are known, assume the typical 3 % stride-to-stride variation; never
   // below 1 % (a treadmill at constant speed still varies that much).
-  const double spread = n >= 3 ? std::sqrt(sq / (n - 1)) : 0.03 * t.stride_s;
+  // G11a: the next interval's predictive spread, not the intervals' own: the mean of `recent`
+  // is itself uncertain (x sqrt(1 + 1/recent)) and a spread from n intervals is a Student-t's
+  // (its 97.5 % quantile over the normal's 1.96), so 1.96 stride_std_s holds 95 %.
+  static constexpr std::array<double, kIntervals + 1> kT975{0.0, 0.0, 0.0, 4.303, 3.182, 2.776};  // by n: n - 1 dof
+  const double spread = n >= 3 ? std::sqrt(sq / (n - 1)) * std::sqrt(1.0 + 1.0 / recent) * kT975[static_cast<std::size_t>(n)] / 1.96
+                               : 0.03 * t.stride_s;
   t.stride_std_s = std::max(spread, 0.01 * t.stride_s);
   return t;
 }

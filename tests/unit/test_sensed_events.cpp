@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "data/event_sensor_sim.hpp"
 #include "estimation/sensed_events.hpp"
@@ -153,6 +154,26 @@ TEST(SensedEvents, ForecastErrorsAndStrideIntervals) {
   EXPECT_TRUE(std::isnan(tr.timing(Leg::Right).stride_s));
   tr.reset();
   EXPECT_TRUE(std::isnan(tr.timing(Leg::Left).forecast_bias_s[0]));
+}
+
+/// G11a: 1.96 stride_std_s is a 95 % interval for the next stride about stride_s (the mean of the
+/// last 3), from 5 normal intervals; the intervals' own spread would cover about 0.85.
+TEST(SensedEvents, TheSensedStrideSpreadIsANinetyFivePercentPredictionInterval) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> stride(1.0, 0.05);
+  SensedEventTracker tr(SensedEventConfig{});
+  int inside = 0;
+  constexpr int kRuns = 4000;
+  for (int r = 0; r < kRuns; ++r) {
+    tr.reset();
+    double t = 10.0;
+    tr.accept({t, Leg::Left, GaitEvent::IC}, 0.0, 1.0);
+    for (int k = 0; k < 5; ++k) tr.accept({t += stride(rng), Leg::Left, GaitEvent::IC}, 0.0, 1.0);
+    const SensedTiming st = tr.timing(Leg::Left);
+    ASSERT_TRUE(std::isfinite(st.stride_s) && std::isfinite(st.stride_std_s));
+    inside += std::abs(stride(rng) - st.stride_s) <= 1.96 * st.stride_std_s;
+  }
+  EXPECT_NEAR(static_cast<double>(inside) / kRuns, 0.95, 0.02);
 }
 
 /// G13 shrinkage: a 2 ms bias under +-10 ms of sensor and model scatter is within its own
