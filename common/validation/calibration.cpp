@@ -54,7 +54,8 @@ struct Collected {
 /// through the estimator as validate does, collecting every held-out error against its sigma.
 Collected collect(const Dataset& data, const TrainingConfig& training, const TrialRunConfig& run,
                   const CalibrationConfig& cfg, const std::vector<std::string>& groups,
-                  const std::function<std::string(const Trial&)>& group_of) {
+                  const std::function<std::string(const Trial&)>& group_of,
+                  const UncertaintyCalibration* applied = nullptr) {
   Collected out;
   const int k_folds = std::min<int>(cfg.folds, static_cast<int>(groups.size()));
   std::map<std::string, int> fold_of;
@@ -65,7 +66,8 @@ Collected collect(const Dataset& data, const TrainingConfig& training, const Tri
     for (std::size_t t = 0; t < data.trials.size(); ++t) (fold_of[group_of(data.trials[t])] == f ? test : train).push_back(t);
     std::shared_ptr<const GaitModel> model;
     try {
-      model = std::make_shared<const GaitModel>(train_model(subset(data, train), training));
+      const GaitModel raw = train_model(subset(data, train), training);
+      model = std::make_shared<const GaitModel>(applied ? raw.with_calibration(*applied) : raw);
     } catch (const std::exception&) {
       ++out.failed;  // too few strides left: that fold is left out, counted
       continue;
@@ -137,6 +139,18 @@ void fill_rare_event_factors(const std::array<Coverage, kEvents>& events, const 
 
 }  // namespace
 
+std::array<Coverage, kEvents> event_fold_coverage(const Dataset& data, const TrainingConfig& training,
+                                                 const TrialRunConfig& run, const CalibrationConfig& cfg,
+                                                 const UncertaintyCalibration& factors) {
+  std::set<std::string> set_names;
+  for (const Trial& t : data.trials) set_names.insert(data_set_of(t));
+  if (cfg.by_data_set && set_names.size() >= 2) {
+    const Collected c = collect(data, training, run, cfg, {set_names.begin(), set_names.end()}, data_set_of, &factors);
+    if (c.tasks > 0) return c.events;
+  }
+  return collect(data, training, run, cfg, data.subjects(), [](const Trial& t) { return t.subject_id; }, &factors).events;
+}
+
 CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
                                         const TrialRunConfig& run, const CalibrationConfig& cfg) {
   if (cfg.folds < 0 || cfg.folds > 100) throw std::invalid_argument("calibration: folds must be in 0..100");
@@ -187,6 +201,17 @@ CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfi
     c.samples += e.n;
   }
   fill_rare_event_factors(res.events, events_by_set ? &by_subject : nullptr, cfg, &c, &res.events_filled);
+  if (run.event_sensor.enabled()) {
+    // G14b: with a foot sensor the event sigma is fused with the sensor's own forecast (G11,
+    // G13), so it does not scale with the factor: run the event folds once more with the
+    // factors applied and correct each by what its intervals still miss.
+    res.events_applied = event_fold_coverage(data, training, run, cfg, c);
+    for (GaitEvent ev : kAllEvents) {
+      const auto i = static_cast<std::size_t>(ev);
+      if (res.events_applied[i].n < cfg.min_samples) continue;
+      c.event[i] = std::clamp(c.event[i] * res.events_applied[i].scale_for(cfg.target), cfg.min_factor, cfg.max_factor);
+    }
+  }
   return res;
 }
 

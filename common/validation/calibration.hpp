@@ -36,11 +36,20 @@ struct CalibrationResult {
   int folds_failed = 0;             ///< folds whose training failed (left out)
   std::string events_grouped_by;    ///< what the event factors' folds held out: "subject" or "data set" (G14)
   std::vector<GaitEvent> events_filled;  ///< kinds with too few held-out errors, factor filled in (G14a)
+  /// G14b, with a foot sensor: the event folds' coverage with the first factors applied (n = 0 without)
+  std::array<Coverage, kEvents> events_applied{};
 };
 
 /// Trains one model per fold on the other subjects, runs the fold's trials through the
 /// estimator with `run` (as validate does) and picks each factor so that `target` of the
 /// held-out errors fall inside 1.96 factor sigma. Throws std::invalid_argument on a bad config.
+/// The event folds calibrate_uncertainty uses (data sets when there are two or more, G14;
+/// subjects otherwise) run with `factors` applied to every fold's model: the held-out event
+/// errors against the sigma the predictor then gives (G14b).
+std::array<Coverage, kEvents> event_fold_coverage(const Dataset& data, const TrainingConfig& training,
+                                                 const TrialRunConfig& run, const CalibrationConfig& cfg,
+                                                 const UncertaintyCalibration& factors);
+
 CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
                                         const TrialRunConfig& run, const CalibrationConfig& cfg);
 

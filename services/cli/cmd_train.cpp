@@ -66,6 +66,10 @@ Command add_train(CLI::App& app) {
                    "95 %% coverage before: angle %.3f velocity %.3f)\n",
                    f.folds, static_cast<long long>(f.samples), f.angle, f.velocity, f.event[0], f.event[1], f.event[2],
                    f.event[3], cal.events_grouped_by.c_str(), f.event_sensor.empty() ? "none" : f.event_sensor.c_str(), cal.angle.fraction(), cal.velocity.fraction());
+      if (cal.events_applied[0].n > 0)
+        std::fprintf(stderr, "[train] with the sensor, the folds re-run with these factors covered IC %.3f FF %.3f HO %.3f TO %.3f before the correction (G14b)\n",
+                     cal.events_applied[0].fraction(), cal.events_applied[1].fraction(), cal.events_applied[2].fraction(),
+                     cal.events_applied[3].fraction());
       for (GaitEvent e : cal.events_filled)
         std::fprintf(stderr, "[train] %s: fewer than %lld held-out errors, factor filled in from the other kinds (G14a)\n",
                      to_string(e), static_cast<long long>(cc.min_samples));

@@ -227,5 +227,36 @@ TEST(Calibration, AKindNoHeldOutLabMarksBorrowsTheOtherKindsLabRatio) {
     EXPECT_NEAR(fs[i(e)], std::clamp(fu[i(e)] * ratio, cc.min_factor, cc.max_factor), 1e-9) << to_string(e);
 }
 
+// G14b: with a foot sensor the event sigma is fused with the sensor's forecast and does not scale
+// with the factor, so the factors are corrected on a second pass of the same folds: with them
+// applied, those folds' event intervals cover 0.95 (within the histogram's and the fusion's slack).
+TEST(Calibration, WithAFootSensorTheFactorsHoldOnTheFoldsTheyWereLearnedOn) {
+  const test::TempFolder lab_a, lab_b;
+  Dataset train = synthetic_lab(lab_a, "labA", 3, 300, 0.0);
+  const Dataset b = synthetic_lab(lab_b, "labB", 3, 500, 0.04);
+  train.trials.insert(train.trials.end(), b.trials.begin(), b.trials.end());
+  TrainingConfig tc;
+  tc.modes = 3;
+  TrialRunConfig run;
+  run.event_sensor.events = {GaitEvent::IC, GaitEvent::TO};
+  run.event_sensor.delay_s = 0.01;
+  run.event_sensor.jitter_s = 0.005;
+  CalibrationConfig cc;
+  cc.jobs = 2;
+  const CalibrationResult r = calibrate_uncertainty(train, tc, run, cc);
+  ASSERT_TRUE(r.factors.calibrated());
+  const auto after = event_fold_coverage(train, tc, run, cc, r.factors);
+  for (GaitEvent e : {GaitEvent::IC, GaitEvent::TO}) {
+    const auto i = static_cast<std::size_t>(e);
+    ASSERT_GE(r.events_applied[i].n, cc.min_samples) << to_string(e);
+    std::printf("%s: coverage %.3f with the first factors, %.3f with the corrected ones (factor %.2f)\n", to_string(e),
+                r.events_applied[i].fraction(), after[i].fraction(), r.factors.event[i]);
+    EXPECT_NEAR(after[i].fraction(), 0.95, 0.03) << to_string(e);
+  }
+  // Without a sensor the sigma scales with the factor: no second pass.
+  const CalibrationResult plain = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
+  EXPECT_EQ(plain.events_applied[0].n, 0);
+}
+
 }  // namespace
 }  // namespace gaitcast::validation
