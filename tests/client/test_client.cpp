@@ -59,8 +59,6 @@ TEST(Client, RefusesBadOptionsAndSaysServiceAbsentWithoutServices) {
   ASSERT_EQ(gaitcast_client_options_init(&o, "synth01"), GAITCAST_OK);
   o.domain = 120;
   ASSERT_EQ(gaitcast_client_create(&o, &c), GAITCAST_OK);
-  // Its events reader can match before its request/reply pair does; horizons need both.
-  ASSERT_EQ(gaitcast_client_wait_for_service(c, 15000), GAITCAST_OK);
   gaitcast_events ev;
   EXPECT_EQ(gaitcast_client_latest_events(c, &ev), GAITCAST_SERVICE_ABSENT);
   EXPECT_EQ(gaitcast_client_latest_events(c, nullptr), GAITCAST_INVALID_ARGUMENT);
@@ -189,6 +187,8 @@ TEST(Client, LiveServicesGiveEventsHorizonsStateAndHealth) {
   o.domain = domain;
   gaitcast_client* c = nullptr;
   ASSERT_EQ(gaitcast_client_create(&o, &c), GAITCAST_OK);
+  // Its events reader can match before its request/reply pair does; horizons need both.
+  ASSERT_EQ(gaitcast_client_wait_for_service(c, 15000), GAITCAST_OK);
   gaitcast_events ev;
   EXPECT_TRUE(wait_until([&] { return gaitcast_client_latest_events(c, &ev) == GAITCAST_OK; }, 10s));
   EXPECT_TRUE(ev.locked);
