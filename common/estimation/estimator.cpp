@@ -83,6 +83,8 @@ GaitEstimator::GaitEstimator(std::shared_ptr<const GaitModel> model, const Estim
       ss += q * q;
     }
   model_velocity_rms_ = std::sqrt(ss / (kPoints * kJointsPerLeg));
+  // G42: a personal model knows where this person's events fall in its phase.
+  sensed_.set_prior(model_->subject_timing().offset, model_->subject_timing().events);
   reset();
 }
 

@@ -67,6 +67,8 @@ class GaitEstimator {
   /// Sensed events with this verdict since the subject started.
   std::uint64_t events_counted(EventVerdict v) const { return sensed_.counted(v); }
   std::uint64_t events_rejected() const;
+  /// G9/G42: the events behind each leg's timing offset of a kind (GaitEstimate::event_phase_offset).
+  int timing_events(Leg leg, GaitEvent ev) const { return sensed_.timing_events(leg, ev); }
   /// G17: events counted NotTracking when they came and used at the next lock-on.
   std::uint64_t events_fused_at_lock_on() const { return sensed_.fused_at_lock_on(); }
 

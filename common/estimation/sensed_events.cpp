@@ -153,12 +153,18 @@ double SensedEventTracker::offset(Leg leg, GaitEvent ev) const {
   return offset_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
 }
 
+void SensedEventTracker::set_prior(const Offsets& offset, const std::array<std::array<int, kEvents>, kLegs>& events) {
+  prior_offset_ = offset;
+  prior_events_ = events;
+  reset();
+}
+
 void SensedEventTracker::reset() {
   restart();
-  for (auto& leg : offset_) leg.fill(0.0);
-  for (auto& leg : definition_) leg.fill(0.0);
+  offset_ = prior_offset_;
+  definition_ = prior_offset_;  // G9's bound about the person's own timing (G42)
   for (auto& leg : redefined_) leg.fill(false);
-  for (auto& leg : offset_events_) leg.fill(0);
+  offset_events_ = prior_events_;
   for (auto& leg : forecast_err_) leg.fill(ForecastErrors{});
   counts_.fill(0);
   fused_at_lock_on_ = 0;

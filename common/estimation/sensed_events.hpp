@@ -111,6 +111,10 @@ class SensedEventTracker {
   /// G16: the sensor reported this event (used, refused by the gate, or before lock-on): it
   /// happened, whatever the estimator made of it. Stale, early or out-of-order stamps are ignored.
   void note_report(const EventObservation& ev, double newest_t_s);
+  /// Events behind the leg's offset of this kind (G9; a personal model's prior counts, G42).
+  int timing_events(Leg leg, GaitEvent ev) const {
+    return offset_events_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)];
+  }
   /// True once an event of this leg and kind has been used.
   bool has_sensed(Leg leg, GaitEvent ev) const {
     return offset_events_[static_cast<std::size_t>(leg)][static_cast<std::size_t>(ev)] > 0;
@@ -137,7 +141,10 @@ class SensedEventTracker {
   /// Events used: accepted when they came, or held and fused at lock-on (G17).
   std::uint64_t used() const { return counts_[0] + fused_at_lock_on_; }
   std::uint64_t counted(EventVerdict v) const { return counts_[static_cast<int>(v)]; }
-  /// A new subject: forgets history, offsets and counts.
+  /// G42: a personal model's timing, where reset() starts the offsets (and G9's bound is
+  /// centred) instead of at zero; its event counts weigh it against the first online events.
+  void set_prior(const Offsets& offset, const std::array<std::array<int, kEvents>, kLegs>& events);
+  /// A new subject: forgets history, offsets and counts (back to the prior, G42).
   void reset();
   /// A re-initialization of the same subject: forgets the event history, keeps the offsets.
   void restart();
@@ -158,6 +165,8 @@ class SensedEventTracker {
   std::array<std::array<double, kDefinitionEvents>, kEvents> refused_{};
   std::array<int, kEvents> refused_n_{};
   std::array<std::array<int, kEvents>, kLegs> offset_events_{};  // events behind each offset
+  Offsets prior_offset_{};                                         // G42
+  std::array<std::array<int, kEvents>, kLegs> prior_events_{};
   static constexpr int kIntervals = 5;
   std::array<std::array<double, kIntervals>, kLegs> interval_{};  // ring of IC-to-IC intervals, newest at count-1
   std::array<int, kLegs> intervals_{};

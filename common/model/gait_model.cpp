@@ -1,5 +1,6 @@
 #include "model/gait_model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -108,6 +109,23 @@ GaitModel GaitModel::with_calibration(const UncertaintyCalibration& c) const {
   if (!good) throw std::invalid_argument("calibration: every factor must be in (0, 100], target in (0, 1)");
   GaitModel out = *this;
   out.calibration_ = c;
+  return out;
+}
+
+GaitModel GaitModel::with_subject_timing(const SubjectTiming& t) const {
+  for (int leg = 0; leg < kLegs; ++leg)
+    for (GaitEvent ev : kAllEvents) {
+      const auto l = static_cast<std::size_t>(leg), k = static_cast<std::size_t>(ev);
+      const double o = t.offset[l][k];
+      const int n = t.events[l][k];
+      if (!std::isfinite(o) || std::abs(o) > 0.5 || n < 0 || n > 1000000 || (n > 0 && !has_event(ev)) || (n == 0 && o != 0.0)) {
+        throw std::invalid_argument(std::string("subject timing: ") + to_string(ev) +
+                                    " needs |offset| <= 0.5 cycles, 0..1e6 events, and none for a kind the model lacks "
+                                    "(an offset without events is refused)");
+      }
+    }
+  GaitModel out = *this;
+  out.subject_timing_ = t;
   return out;
 }
 

@@ -90,6 +90,20 @@ struct UncertaintyCalibration {
   bool calibrated() const { return folds > 0; }
 };
 
+/// One person's event timing, learned from their calibration walk (docs/method.md G42): per leg
+/// and kind, where their recorded event falls in the model's phase (G9's offsets, cycles), and how
+/// many events it rests on. Only a personal model (`gaitcast adapt`) has it; zero otherwise.
+struct SubjectTiming {
+  std::array<std::array<double, kEvents>, kLegs> offset{};  ///< [L, R][IC, FF, HO, TO]
+  std::array<std::array<int, kEvents>, kLegs> events{};
+  bool known() const {
+    for (const auto& leg : events)
+      for (int n : leg)
+        if (n > 0) return true;
+    return false;
+  }
+};
+
 class GaitModel {
  public:
   GaitModel() = default;
@@ -136,6 +150,10 @@ class GaitModel {
   const UncertaintyCalibration& calibration() const { return calibration_; }
   /// A copy with these factors (G10). Throws std::invalid_argument on a factor outside (0, 100].
   GaitModel with_calibration(const UncertaintyCalibration& c) const;
+  const SubjectTiming& subject_timing() const { return subject_timing_; }
+  /// A copy with this person's timing (G42). Throws std::invalid_argument on |offset| > 0.5
+  /// cycles, a negative or huge count, or a count for a kind the model has no timing of.
+  GaitModel with_subject_timing(const SubjectTiming& t) const;
 
   const Eigen::MatrixXd& event_modes() const { return event_H_; }
   const Eigen::Vector3d& event_mean() const { return event_b_; }
@@ -152,6 +170,7 @@ class GaitModel {
   ModelTrainingStats stats_;
   ModelProvenance provenance_;
   UncertaintyCalibration calibration_;
+  SubjectTiming subject_timing_;
 };
 
 }  // namespace gaitcast

@@ -145,6 +145,19 @@ std::string model_to_json(const GaitModel& model) {
                         {"folds", cal.folds}, {"target", cal.target}, {"samples", cal.samples},
                         {"event_folds", cal.event_folds}, {"event_sensor", cal.event_sensor}};
   }
+  const SubjectTiming& timing = model.subject_timing();
+  if (timing.known()) {  // G42
+    json legs = json::object();
+    for (Leg leg : {Leg::Left, Leg::Right}) {
+      json off = json::object(), n = json::object();
+      for (GaitEvent e : kAllEvents) {
+        off[to_string(e)] = timing.offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
+        n[to_string(e)] = timing.events[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
+      }
+      legs[leg == Leg::Left ? "L" : "R"] = {{"offset_cycles", off}, {"events", n}};
+    }
+    j["subject_timing"] = legs;
+  }
   return j.dump(1);
 }
 
@@ -310,9 +323,27 @@ GaitModel model_from_json(const std::string& text, const std::string& source) {
       if (field->size() > 200 || !printable) r.fail(std::string("/calibration/") + key, "expected printable text of at most 200 characters");
     }
   }
+  SubjectTiming timing;  // optional (G42): a personal model's event timing
+  if (j.contains("subject_timing")) {
+    const json& tj = j["subject_timing"];
+    if (!tj.is_object()) r.fail("/subject_timing", "expected an object");
+    for (Leg leg : {Leg::Left, Leg::Right}) {
+      const std::string at = std::string("/subject_timing/") + (leg == Leg::Left ? "L" : "R");
+      const json& lj = r.at(tj, "/subject_timing", leg == Leg::Left ? "L" : "R");
+      const json& oj = r.at(lj, at, "offset_cycles");
+      const json& nj = r.at(lj, at, "events");
+      for (GaitEvent e : kAllEvents) {
+        timing.offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)] = r.number(oj, at + "/offset_cycles", to_string(e));
+        const std::int64_t n = count(r.at(nj, at + "/events", to_string(e)), at + "/events/" + to_string(e));
+        if (n > 1000000) r.fail(at + "/events/" + to_string(e), "expected at most 1e6");
+        timing.events[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)] = static_cast<int>(n);
+      }
+    }
+  }
   try {
     const GaitModel model(h, C, EH, Eb, avail, sigma2, st, pv);
-    return cal.calibrated() ? model.with_calibration(cal) : model;
+    const GaitModel calibrated = cal.calibrated() ? model.with_calibration(cal) : model;
+    return timing.known() ? calibrated.with_subject_timing(timing) : calibrated;
   } catch (const std::invalid_argument& e) {
     throw ModelFormatError(source + ": " + e.what());
   }

@@ -13,6 +13,7 @@ add_library(gaitcast_validation STATIC
   report_markdown.cpp
   lodo.cpp
   calibration.cpp
+  subject_timing.cpp
   report_lodo.cpp
   peers/peer_baseline.cpp
   peers/hip_peak_detector.cpp

@@ -186,6 +186,12 @@ TrialRun run_trial(const TrialTruth& truth, int trial_index, const std::shared_p
   }
   score_events(scored, trial_index, has, snaps, out.warmup_end_s, run);
   if (const auto n = est.events_fused_at_lock_on()) run.sensed_events["fused_at_lock_on"] += static_cast<std::int64_t>(n);  // G17: of not_tracking
+  for (Leg leg : {Leg::Left, Leg::Right})
+    for (GaitEvent ev : kAllEvents) {
+      const auto l = static_cast<std::size_t>(leg), k = static_cast<std::size_t>(ev);
+      out.timing.events[l][k] = est.timing_events(leg, ev);
+      out.timing.offset[l][k] = out.timing.events[l][k] > 0 ? est.estimate().event_phase_offset[l][k] : 0.0;
+    }
   run.reinitializations = static_cast<std::int64_t>(est.estimate().reinitializations);
   run.trials_never_locked = ever_locked ? 0 : 1;
   return out;

@@ -80,6 +80,7 @@ struct TrialRun {
   std::vector<SnapshotPoint> snapshots;
   double warmup_end_s = 0;
   double input_delay_s = 0;  ///< stamp offset of the velocities (group delay; 0 for zero-lag)
+  SubjectTiming timing;      ///< the estimator's G9 offsets at the end, kinds with events only (G42)
 };
 
 /// Runs `model` over the trial of `truth`. `trial_index` tags records for the CSVs. Throws

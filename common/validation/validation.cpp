@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "validation/subject_timing.hpp"
+
 namespace gaitcast::validation {
 
 namespace {
@@ -284,7 +286,9 @@ ValidationResult run_personalized(const Dataset& data, const GaitModel& generic,
     Dataset walk;
     try {
       walk.trials.push_back(trial_head(data.trials[t], cfg.calibration_walk_s));
-      auto adapted = std::make_shared<const GaitModel>(adapt_model(generic, base, walk, cfg.adaptation));
+      const GaitModel personal = adapt_model(generic, base, walk, cfg.adaptation);
+      // G42: and where this person's events fall in its phase, from the same walk.
+      auto adapted = std::make_shared<const GaitModel>(personal.with_subject_timing(learn_subject_timing(personal, walk, cfg.run)));
       jobs.push_back({t, -1, adapted, std::make_shared<const GaitModel>(adapted->mean_only()), nullptr});
     } catch (const AdaptationError& e) {
       res.trials[t].failure = std::string("adaptation: ") + e.what();

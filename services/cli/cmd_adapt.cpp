@@ -11,6 +11,7 @@
 #include "data/trial_io.hpp"
 #include "learning/adaptation.hpp"
 #include "model/model_io.hpp"
+#include "validation/subject_timing.hpp"
 
 namespace gaitcast::cli {
 
@@ -81,6 +82,23 @@ int run_adapt(AdaptOptions o) {
     personal = adapt_model(generic, {o.model, sha}, data, o.cfg, &report);
   } catch (const AdaptationError& e) {
     return fail(e.what());
+  }
+  try {
+    // G42: where this person's recorded events fall in the adapted model's phase (Table II defaults).
+    const SubjectTiming timing = validation::learn_subject_timing(personal, data, validation::TrialRunConfig{});
+    personal = personal.with_subject_timing(timing);
+    for (Leg leg : {Leg::Left, Leg::Right}) {
+      std::string line;
+      for (GaitEvent e : kAllEvents) {
+        const auto l = static_cast<std::size_t>(leg), k = static_cast<std::size_t>(e);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " %s %+.3f (%d)", to_string(e), timing.offset[l][k], timing.events[l][k]);
+        line += buf;
+      }
+      std::fprintf(stderr, "[adapt] event timing %s, cycles (events):%s (G42)\n", leg == Leg::Left ? "L" : "R", line.c_str());
+    }
+  } catch (const std::exception& e) {
+    return fail(std::string("event timing (G42): ") + e.what());
   }
   save_model(personal, o.out);
   std::printf("%s\n", report.summary().c_str());

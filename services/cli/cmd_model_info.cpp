@@ -55,6 +55,18 @@ nlohmann::json info_json(const GaitModel& m, const std::string& path) {
   } else {
     j["calibration"] = nullptr;
   }
+  const SubjectTiming& t = m.subject_timing();
+  j["subject_timing"] = nullptr;
+  if (t.known()) {  // G42
+    for (Leg leg : {Leg::Left, Leg::Right}) {
+      nlohmann::json off = nlohmann::json::object(), n = nlohmann::json::object();
+      for (GaitEvent e : kAllEvents) {
+        off[to_string(e)] = t.offset[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
+        n[to_string(e)] = t.events[static_cast<std::size_t>(leg)][static_cast<std::size_t>(e)];
+      }
+      j["subject_timing"][leg == Leg::Left ? "L" : "R"] = {{"offset_cycles", off}, {"events", n}};
+    }
+  }
   return j;
 }
 }  // namespace
@@ -112,6 +124,15 @@ Command add_model_info(CLI::App& app) {
                   c.event_sensor.empty() ? "none" : c.event_sensor.c_str());
     } else {
       std::printf("  uncertainty calibration: none (train with --calibration-folds > 0)\n");
+    }
+    const SubjectTiming& t = m.subject_timing();
+    if (t.known()) {
+      for (Leg leg : {Leg::Left, Leg::Right}) {
+        const auto l = static_cast<std::size_t>(leg);
+        std::printf("  this person's event timing %s (G42), cycles after the model's (events): IC %+.3f (%d), FF %+.3f (%d), HO %+.3f (%d), TO %+.3f (%d)\n",
+                    leg == Leg::Left ? "L" : "R", t.offset[l][0], t.events[l][0], t.offset[l][1], t.events[l][1],
+                    t.offset[l][2], t.events[l][2], t.offset[l][3], t.events[l][3]);
+      }
     }
     return 0;
   };
