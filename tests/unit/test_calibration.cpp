@@ -208,6 +208,7 @@ TEST(Calibration, AKindNoHeldOutLabMarksBorrowsTheOtherKindsLabRatio) {
   train.trials.insert(train.trials.end(), b.trials.begin(), b.trials.end());
   TrainingConfig tc;
   tc.modes = 3;
+  tc.points = 10;  // the missing FF/HO take PPCA's EM path: keep it small (the sanitizer builds run this too)
   CalibrationConfig cc;
   cc.jobs = 2;
   const CalibrationResult by_set = calibrate_uncertainty(train, tc, TrialRunConfig{}, cc);
