@@ -213,7 +213,7 @@ add_test(NAME deploy_secure_services
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_services_test.sh ${services_bin}
                  $<TARGET_FILE:gaitcast-dds-probe> ${deploy_out}/test-pki
                  ${services_fixture}/model.json ${services_fixture}/walk/synth01_walk.csv ${deploy_out})
-set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 90
+set_tests_properties(deploy_secure_services PROPERTIES TIMEOUT 160
                      FIXTURES_REQUIRED "test_pki;services_model" LABELS "deploy-security;dds;services"
                      ENVIRONMENT "${deploy_env}")
 

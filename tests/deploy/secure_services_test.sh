@@ -56,18 +56,53 @@ P="$probe"
   >"$out/monitor-state.log" 2>&1 & pids+=($!); mon_s=$!
 
 fail=0
+last_line() { grep -hE '^(probe|controller):' "$out/$1.log" | tail -n 1 || true; }
 result() {  # NAME PID EXPECTED_RC
   local rc=0; wait "$2" || rc=$?
-  local last; last="$(grep -hE '^(probe|controller):' "$out/$1.log" | tail -n 1 || true)"
-  if [ "$rc" -eq "$3" ]; then echo "ok   $1 (exit $rc): $last"; else echo "FAIL $1: exit $rc, expected $3: $last"; fail=1; fi
+  local last; last="$(last_line "$1")"
+  if [ "$rc" -eq "$3" ]; then echo "ok   $1 (exit $rc): $last"; return 0; fi
+  echo "FAIL $1: exit $rc, expected $3: $last"; return 1
 }
-result controller $c_pid 0
-result plain-events $plain_e 0
-result plain-joints $plain_j 0
-result intruder $intr 0
-result monitor-events $mon_e 3
-result monitor-state $mon_s 0
+# Fast DDS 2.9.1's known secure-discovery fault (docs/deployment.md section 5, "Seen in
+# practice"): among participants started at once, one pair may never match. A reader that
+# must receive is retried once, alone and saying so, only when it matched nothing at all.
+never_matched() {  # NAME
+  local last; last="$(last_line "$1")"
+  case "$1" in
+    controller) [[ "$last" == *"locked events 0, ok replies 0, other replies 0"* ]] ;;
+    *) [[ "$last" == *" matched=0 "* ]] ;;
+  esac
+}
+retry_alone() {  # NAME COMMAND...
+  local name="$1"; shift
+  echo "retry $name: it matched nothing (Fast DDS 2.9.1 secure discovery, docs/deployment.md section 5): once more, alone"
+  mv "$out/$name.log" "$out/$name.first.log"
+  local rc=0; "$@" >"$out/$name.log" 2>>"$out/$name.err" || rc=$?
+  local last; last="$(last_line "$name")"
+  if [ "$rc" -eq 0 ]; then echo "ok   $name on retry: $last"; return 0; fi
+  echo "FAIL $name on retry: exit $rc: $last"; return 1
+}
+ctrl_ok=1; state_ok=1
+result controller $c_pid 0 || ctrl_ok=0
+result plain-events $plain_e 0 || fail=1
+result plain-joints $plain_j 0 || fail=1
+result intruder $intr 0 || fail=1
+result monitor-events $mon_e 3 || fail=1
+result monitor-state $mon_s 0 || state_ok=0
 pids=()
+if [ $ctrl_ok -eq 0 ]; then
+  if never_matched controller; then
+    retry_alone controller "$bin/gaitcast-controller-example" --profile gaitcast_secure_controller-1 \
+      --subject walker --expect-events 30 --expect-replies 3 --query-period 0.2 --print-period 2 \
+      --duration 40 || fail=1
+  else fail=1; fi
+fi
+if [ $state_ok -eq 0 ]; then
+  if never_matched monitor-state; then
+    retry_alone monitor-state "$P" sub --profile gaitcast_secure_monitor --topic gait_state \
+      --subject walker --expect 20 --timeout 30 || fail=1
+  else fail=1; fi
+fi
 "${run[@]}" status || { echo "FAIL: a secured service died (logs in $out/run)"; fail=1; }
 if [ $fail -ne 0 ]; then
   for f in "$out"/run/*.log "$out"/controller.err; do echo "----- $f"; tail -n 15 "$f"; done
