@@ -177,8 +177,8 @@ void SensedEventTracker::hold(const EventObservation& ev) {
   held_[held_n_ - 1] = ev;
 }
 
-std::vector<EventObservation> SensedEventTracker::take_held() {
-  std::vector<EventObservation> out(held_.begin(), held_.begin() + static_cast<std::ptrdiff_t>(held_n_));
+SensedEventTracker::HeldReports SensedEventTracker::take_held() {
+  HeldReports out{held_, held_n_};
   held_n_ = 0;
   return out;
 }

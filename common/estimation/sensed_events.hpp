@@ -103,11 +103,18 @@ class SensedEventTracker {
   /// G17: a report that came before lock-on (counted NotTracking) is kept, the newest kHeld, until
   /// lock-on, when the estimator fuses those its start-up buffer explains (fused_at_lock_on()).
   void hold(const EventObservation& ev);
+  static constexpr std::size_t kHeld = 8;
+  /// A copy of the held reports (no allocation: lock-on is on the real-time step path).
+  struct HeldReports {
+    std::array<EventObservation, kHeld> reports{};
+    std::size_t n = 0;
+    const EventObservation* begin() const { return reports.data(); }
+    const EventObservation* end() const { return reports.data() + n; }
+  };
   /// The held reports in arrival order; clears them.
-  std::vector<EventObservation> take_held();
+  HeldReports take_held();
   void count_fused_at_lock_on() { ++fused_at_lock_on_; }
   std::uint64_t fused_at_lock_on() const { return fused_at_lock_on_; }
-  static constexpr std::size_t kHeld = 8;
   /// G16: the sensor reported this event (used, refused by the gate, or before lock-on): it
   /// happened, whatever the estimator made of it. Stale, early or out-of-order stamps are ignored.
   void note_report(const EventObservation& ev, double newest_t_s);
