@@ -105,6 +105,18 @@ Collected collect(const Dataset& data, const TrainingConfig& training, const Tri
   return out;
 }
 
+std::string subject_of(const Trial& t) { return t.subject_id; }
+
+/// G14: the event folds hold out whole data sets when there are several (empty, tasks 0, when
+/// there are not or none could be trained; the caller then uses subject folds).
+Collected collect_by_data_set(const Dataset& data, const TrainingConfig& training, const TrialRunConfig& run,
+                              const CalibrationConfig& cfg, const UncertaintyCalibration* applied = nullptr) {
+  std::set<std::string> names;
+  for (const Trial& t : data.trials) names.insert(data_set_of(t));
+  if (!cfg.by_data_set || names.size() < 2) return {};
+  return collect(data, training, run, cfg, {names.begin(), names.end()}, data_set_of, applied);
+}
+
 /// G14a: a kind with too few held-out errors (a training lab without it) is not left at 1. With
 /// enough subject-fold errors it gets that factor times the lab-to-subject ratio the other kinds
 /// show; with none, the other kinds' factor. Both geometric means.
@@ -142,13 +154,9 @@ void fill_rare_event_factors(const std::array<Coverage, kEvents>& events, const 
 std::array<Coverage, kEvents> event_fold_coverage(const Dataset& data, const TrainingConfig& training,
                                                  const TrialRunConfig& run, const CalibrationConfig& cfg,
                                                  const UncertaintyCalibration& factors) {
-  std::set<std::string> set_names;
-  for (const Trial& t : data.trials) set_names.insert(data_set_of(t));
-  if (cfg.by_data_set && set_names.size() >= 2) {
-    const Collected c = collect(data, training, run, cfg, {set_names.begin(), set_names.end()}, data_set_of, &factors);
-    if (c.tasks > 0) return c.events;
-  }
-  return collect(data, training, run, cfg, data.subjects(), [](const Trial& t) { return t.subject_id; }, &factors).events;
+  const Collected by_set = collect_by_data_set(data, training, run, cfg, &factors);
+  if (by_set.tasks > 0) return by_set.events;
+  return collect(data, training, run, cfg, data.subjects(), subject_of, &factors).events;
 }
 
 CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfig& training,
@@ -167,18 +175,14 @@ CalibrationResult calibrate_uncertainty(const Dataset& data, const TrainingConfi
     return res;
   }
   // G10: subject-grouped folds, so no subject is both trained and scored.
-  const Collected by_subject = collect(data, training, run, cfg, ids, [](const Trial& t) { return t.subject_id; });
+  const Collected by_subject = collect(data, training, run, cfg, ids, subject_of);
   if (by_subject.tasks == 0) {
     res.skipped = "calibration: no fold could be trained";
     return res;
   }
   // G14: with several data sets, event times are calibrated on folds that hold out whole data
   // sets: a new lab's event definitions shift its event times, not its joint velocities.
-  std::set<std::string> set_names;
-  for (const Trial& t : data.trials) set_names.insert(data_set_of(t));
-  Collected by_set;
-  if (cfg.by_data_set && set_names.size() >= 2)
-    by_set = collect(data, training, run, cfg, {set_names.begin(), set_names.end()}, data_set_of);
+  const Collected by_set = collect_by_data_set(data, training, run, cfg);
   const bool events_by_set = by_set.tasks > 0;
   res.events_grouped_by = events_by_set ? "data set" : "subject";
   const Collected& ev_src = events_by_set ? by_set : by_subject;
