@@ -20,7 +20,6 @@ add_library(gaitcast_runtime STATIC
   latency_stats.cpp
   stall_watchdog.cpp
   sd_notify.cpp
-  host_cpu.cpp
 )
 gaitcast_layer_includes(gaitcast_runtime runtime ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gaitcast_runtime PUBLIC gaitcast_file_security spdlog::spdlog fastrtps Threads::Threads

@@ -21,8 +21,7 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
       ctx_(ctx),
       model_(svc::load_model_file(config.model, "estimator.model")),
       limit_log_(seconds(config.common.warn_interval_s)),
-      error_log_(seconds(config.common.warn_interval_s)),
-      governor_(BudgetGovernorConfig{config.auto_budget_min_hz, config.auto_budget_idle}) {
+      error_log_(seconds(config.common.warn_interval_s)) {
   predictor_ = std::make_unique<Predictor>(*model_.model);
   shared_.model = model_.model;
   shared_.model_id = model_.id;
@@ -97,10 +96,7 @@ EstimatorApp::EstimatorApp(const EstimatorServiceConfig& config, svc::ServiceCon
   ctx_.log->info("{} worker(s), up to {} subjects, {} Hz per subject, {}; shard: {}; domain {}", workers,
                  config_.max_subjects, config_.rate_hz,
                  config_.max_steps_per_s > 0 ? "at most " + std::to_string(config_.max_steps_per_s) + " steps/s"
-                 : governor_.enabled()
-                     ? "step budget from the host's idle CPU (G31a: keep " + std::to_string(std::lround(100 * config_.auto_budget_idle)) +
-                           " % idle, at least " + std::to_string(config_.auto_budget_min_hz) + " Hz per subject)"
-                     : std::string("no step budget"),
+                                             : std::string("no step budget"),
                  filter.empty() ? "all subjects" : filter, config_.common.domain_id);
 }
 
@@ -211,35 +207,6 @@ void EstimatorApp::housekeeping(std::int64_t now_ns) {
   }
 }
 
-void EstimatorApp::govern_budget(std::int64_t now_ns) {
-  if (!governor_.enabled() || now_ns - gov_ns_ < kGovernPeriodNs) return;
-  const std::optional<double> idle = host_cpu_.sample();
-  const std::uint64_t shed = shared_.shed.load(), steps = shared_.steps.load();
-  const double period_s = static_cast<double>(now_ns - gov_ns_) * 1e-9;
-  const bool first = gov_ns_ == 0;
-  const double shed_rate = static_cast<double>(shed - gov_shed_seen_) / period_s;
-  const double step_rate = static_cast<double>(steps - gov_steps_seen_) / period_s;
-  gov_ns_ = now_ns;
-  gov_shed_seen_ = shed;
-  gov_steps_seen_ = steps;
-  if (first || !idle) return;  // no period or no reading: keep the budget as it is
-  host_idle_ = *idle;
-  std::size_t subjects = 0;
-  {
-    std::shared_lock<std::shared_mutex> lock(subjects_mutex_);
-    subjects = subjects_.size();
-  }
-  const double before = governor_.budget();
-  const double after = governor_.update(*idle, step_rate, shed_rate, static_cast<int>(subjects));
-  if (after == before) return;
-  pool_->set_budget(after);
-  if ((before == 0.0) != (after == 0.0)) {
-    ctx_.log->info("step budget (G31a): {} (host idle {:.0f} %, {:.0f} steps/s done, {:.0f} shed, {} subjects)",
-                   after > 0 ? std::to_string(std::lround(after)) + " steps/s" : std::string("lifted"), 100 * *idle,
-                   step_rate, shed_rate, subjects);
-  }
-}
-
 void EstimatorApp::publish_status() {
   account_events();
   const dds::ReaderCounters rc = joint_reader_->counters();
@@ -300,10 +267,6 @@ void EstimatorApp::publish_status() {
     r.detail += ", " + std::to_string(withheld) + " states withheld before takeover (G32)";
   }
   if (const auto used = shared_.events_used.load()) r.detail += ", " + std::to_string(used) + " sensed events used";
-  if (governor_.budget() > 0.0) {
-    r.detail += ", step budget " + std::to_string(std::lround(governor_.budget())) + " steps/s (G31a, host idle " +
-                std::to_string(std::lround(100 * host_idle_)) + " %)";
-  }
   if (r.latency.p99_ns > shared_.period_ns) r.detail += "; p99 step latency above the period";
   status_->publish(r, shared_.reasons);
 }
@@ -320,7 +283,6 @@ int EstimatorApp::run() {
     if (now - next > 10 * shared_.period_ns) next = now;  // suspended: do not catch up
     watchdog_.begin(0, now);
     housekeeping(now);
-    govern_budget(now);
     if (now >= next_status) {
       publish_status();
       next_status = now + status_ns;

@@ -21,11 +21,9 @@
 #include "svc/status_publisher.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
-#include "estimator/budget_governor.hpp"
 #include "estimator/estimator_service_config.hpp"
 #include "estimator/subject_slot.hpp"
 #include "estimator/worker_pool.hpp"
-#include "runtime/host_cpu.hpp"
 #include "runtime/rate_limited_log.hpp"
 
 namespace gaitcast::estimator {
@@ -49,9 +47,6 @@ class EstimatorApp {
   std::shared_ptr<SubjectSlot> find_or_create(std::string_view id);
   void housekeeping(std::int64_t now_ns);
   void publish_status();
-  /// G31a: every kGovernPeriodNs, the step budget from the host's idle CPU (when configured).
-  void govern_budget(std::int64_t now_ns);
-  static constexpr std::int64_t kGovernPeriodNs = 500'000'000;
 
   const EstimatorServiceConfig& config_;
   svc::ServiceContext& ctx_;
@@ -81,12 +76,6 @@ class EstimatorApp {
   // G31: shed and stepped counts and the time at the last status, for the period's shed rate.
   std::uint64_t shed_seen_ = 0, steps_seen_ = 0;
   std::int64_t status_ns_ = 0;
-  // G31a: the governor, its signal, and its own period's counts.
-  BudgetGovernor governor_;
-  runtime::HostCpuIdle host_cpu_;
-  double host_idle_ = -1.0;  // last sample; < 0 = none yet
-  std::uint64_t gov_shed_seen_ = 0, gov_steps_seen_ = 0;
-  std::int64_t gov_ns_ = 0;
 };
 
 }  // namespace gaitcast::estimator

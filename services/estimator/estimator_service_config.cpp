@@ -15,11 +15,6 @@ void add_keys(runtime::ConfigSchema& s, EstimatorServiceConfig& c) {
   s.add_int("estimator.workers", &c.workers, 0, 64, "threads", "Worker threads; 0 = one per core");
   s.add_double("estimator.max_steps_per_s", &c.max_steps_per_s, 0.0, 1e7, "steps/s",
                "MHE steps started per second, all subjects together; above it every subject is decimated evenly (0 = no limit)");
-  s.add_double("estimator.auto_budget_min_hz", &c.auto_budget_min_hz, 0.0, 500.0, "Hz",
-               "G31a: set the step budget from the host's idle CPU, never below this rate per subject (0 = off; "
-               "exclusive with estimator.max_steps_per_s)");
-  s.add_double("estimator.auto_budget_idle", &c.auto_budget_idle, 0.01, 0.5, "",
-               "G31a: the host CPU share kept idle; below it the budget is cut, at twice it raised");
   s.add_int("estimator.inbox_depth", &c.inbox_depth, 1, 1024, "samples", "Queued samples per subject before the oldest is dropped");
   s.add_double("estimator.bridge_max_s", &c.bridge_max_s, 0.0, 10.0, "s",
                "Bridge sensor gaps by prediction for at most this long after the last locked estimate (0 = never)");
@@ -116,12 +111,6 @@ void validate(EstimatorServiceConfig& c) {
   }
   for (char ch : c.shard_pattern) {
     if (ch == '\'') throw runtime::ConfigError("config key 'shard.pattern' must not contain quotes");
-  }
-  if (c.auto_budget_min_hz > 0.0 && c.max_steps_per_s > 0.0) {
-    throw runtime::ConfigError("config keys 'estimator.auto_budget_min_hz' and 'estimator.max_steps_per_s' are exclusive: set one");
-  }
-  if (c.auto_budget_min_hz > c.rate_hz) {
-    throw runtime::ConfigError("config key 'estimator.auto_budget_min_hz' must not exceed 'estimator.rate_hz'");
   }
   c.mhe.formulation = parse_formulation(c.mhe_formulation);
   c.mhe.sensed.reports = {};

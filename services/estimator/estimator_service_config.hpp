@@ -22,9 +22,6 @@ struct EstimatorServiceConfig {
   int workers = 0;               ///< worker threads; 0 = one per core
   int inbox_depth = 16;          ///< queued samples per subject before the oldest is dropped
   double max_steps_per_s = 0.0;  ///< G31: steps started per second, all subjects; 0 = no limit
-  /// G31a: the budget follows the host's idle CPU, never below this per subject, Hz; 0 = off.
-  double auto_budget_min_hz = 0.0;
-  double auto_budget_idle = 0.10;  ///< G31a: host CPU share kept idle (cut below, raised at twice)
   /// Bridge a sensor gap by prediction for at most this long after the last locked
   /// estimate, s (0 = never bridge). 0..10.
   double bridge_max_s = 1.0;

@@ -7,7 +7,6 @@
 /// subject evenly to the budget. Thread-safe.
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
 #include <mutex>
 
@@ -18,30 +17,21 @@ class StepBudget {
   /// `steps_per_s` <= 0: unlimited. `burst_s`: how far a quiet spell lets steps start back to
   /// back (a burst of simultaneous arrivals is not spread out below the budget).
   explicit StepBudget(double steps_per_s, double burst_s = 0.01)
-      : interval_ns_(interval_for(steps_per_s)), burst_ns_(static_cast<std::int64_t>(burst_s * 1e9)) {}
+      : interval_ns_(steps_per_s > 0 ? static_cast<std::int64_t>(1e9 / steps_per_s) : 0),
+        burst_ns_(static_cast<std::int64_t>(burst_s * 1e9)) {}
 
-  bool unlimited() const { return interval_ns_.load(std::memory_order_relaxed) == 0; }
-  /// A new budget (G31a's governor), from the next booking on; <= 0 lifts it.
-  void set_rate(double steps_per_s) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    interval_ns_.store(interval_for(steps_per_s), std::memory_order_relaxed);
-  }
+  bool unlimited() const { return interval_ns_ == 0; }
   /// Books the next step: the instant (>= now is a wait, earlier is "start now") it may start.
   std::int64_t book(std::int64_t now_ns) {
-    if (unlimited()) return now_ns;
+    if (interval_ns_ == 0) return now_ns;
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t interval = interval_ns_.load(std::memory_order_relaxed);
     const std::int64_t start = std::max(next_ns_, now_ns - burst_ns_);
-    next_ns_ = start + interval;
+    next_ns_ = start + interval_ns_;
     return start;
   }
 
  private:
-  static std::int64_t interval_for(double steps_per_s) {
-    return steps_per_s > 0 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(1e9 / steps_per_s)) : 0;
-  }
-  std::atomic<std::int64_t> interval_ns_;
-  const std::int64_t burst_ns_;
+  const std::int64_t interval_ns_, burst_ns_;
   std::mutex mutex_;
   std::int64_t next_ns_ = INT64_MIN / 2;
 };

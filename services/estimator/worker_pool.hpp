@@ -36,8 +36,6 @@ class WorkerPool {
   /// Any thread. Called only when SubjectSlot::post() returned true.
   void schedule(std::shared_ptr<SubjectSlot> slot);
   int threads() const { return static_cast<int>(threads_.size()); }
-  /// G31a: a new step budget, steps/s (<= 0: none).
-  void set_budget(double steps_per_s) { budget_.set_rate(steps_per_s); }
 
  private:
   void run(int slot);

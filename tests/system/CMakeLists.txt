@@ -67,9 +67,5 @@ add_executable(test_overload_shedding test_overload_shedding.cpp)
 target_link_libraries(test_overload_shedding PRIVATE gaitcast_estimator_service GTest::gtest GTest::gtest_main)
 target_include_directories(test_overload_shedding PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 gtest_discover_tests(test_overload_shedding DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
-# G31a: the step budget from the host's idle CPU (governor, /proc/stat, re-pacing).
-add_executable(test_budget_governor test_budget_governor.cpp)
-target_link_libraries(test_budget_governor PRIVATE gaitcast_estimator_service GTest::gtest GTest::gtest_main)
-gtest_discover_tests(test_budget_governor DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS system)
 # G31 end to end: a step budget below the load sheds evenly, DEGRADED, and recovers (domain 130).
 gaitcast_add_system_test(test_overload)

@@ -47,10 +47,6 @@ TEST(Config, TheEstimatorRefusesBadSettingsNamingTheKey) {
   expect_refused("gaitcast-estimator", {"--model", m, "--instance", std::string(33, 'x')}, "service.instance");
   expect_refused("gaitcast-estimator", {"--model", m, "--shard", std::string(33, 's')}, "shard.subjects");
   expect_refused("gaitcast-estimator", {"--model", m, "--shard", "a", "--set", "shard.pattern=b%"}, "shard.pattern");
-  expect_refused("gaitcast-estimator", {"--model", m, "--set", "estimator.max_steps_per_s=5000", "--set",
-                                        "estimator.auto_budget_min_hz=25"}, "estimator.auto_budget_min_hz");
-  expect_refused("gaitcast-estimator", {"--model", m, "--set", "estimator.auto_budget_min_hz=200"}, "estimator.auto_budget_min_hz");
-  expect_refused("gaitcast-estimator", {"--model", m, "--set", "estimator.auto_budget_idle=0.9"}, "estimator.auto_budget_idle");
   expect_refused("gaitcast-estimator", {"--model", m, "--set", "mhe.v_max=0.2"}, "v_max");
   expect_refused("gaitcast-estimator", {"--model", m, "--set", "mhe.window=true"}, "mhe.window");
   expect_refused("gaitcast-estimator", {"--model", m, "--set", "dds.transports=tcp"}, "dds.transports");
