@@ -44,16 +44,17 @@ trap cleanup EXIT
   --ready-timeout 30 prediction estimator encoder-bridge
 
 P="$probe"
-"$bin/gaitcast-controller-example" --profile gaitcast_secure_controller-1 --subject walker \
-  --expect-events 30 --expect-replies 3 --query-period 0.2 --print-period 2 --duration 40 \
-  >"$out/controller.log" 2>"$out/controller.err" & pids+=($!); c_pid=$!
+# The two readers that must receive (run again alone if they match nothing, below).
+controller=("$bin/gaitcast-controller-example" --profile gaitcast_secure_controller-1 --subject walker
+  --expect-events 30 --expect-replies 3 --query-period 0.2 --print-period 2 --duration 40)
+monitor_state=("$P" sub --profile gaitcast_secure_monitor --topic gait_state --subject walker --expect 20 --timeout 30)
+"${controller[@]}" >"$out/controller.log" 2>"$out/controller.err" & pids+=($!); c_pid=$!
 "$P" sub --profile "" --subject "" --topic gait_events --expect-none --timeout 12 >"$out/plain-events.log" 2>&1 & pids+=($!); plain_e=$!
 "$P" sub --profile "" --subject "" --topic joint_state --expect-none --timeout 12 >"$out/plain-joints.log" 2>&1 & pids+=($!); plain_j=$!
 "$P" sub --profiles-file "$pki/untrusted/intruder.xml" --profile gaitcast_intruder --subject "" --topic gait_events \
   --expect-none --timeout 12 >"$out/intruder.log" 2>&1 & pids+=($!); intr=$!
 "$P" sub --profile gaitcast_secure_monitor --topic gait_events --expect 1 --timeout 12 >"$out/monitor-events.log" 2>&1 & pids+=($!); mon_e=$!
-"$P" sub --profile gaitcast_secure_monitor --topic gait_state --subject walker --expect 20 --timeout 30 \
-  >"$out/monitor-state.log" 2>&1 & pids+=($!); mon_s=$!
+"${monitor_state[@]}" >"$out/monitor-state.log" 2>&1 & pids+=($!); mon_s=$!
 
 fail=0
 last_line() { grep -hE '^(probe|controller):' "$out/$1.log" | tail -n 1 || true; }
@@ -73,8 +74,9 @@ never_matched() {  # NAME
     *) [[ "$last" == *" matched=0 "* ]] ;;
   esac
 }
-retry_alone() {  # NAME COMMAND...
+retry_alone() {  # NAME COMMAND...: fails unless NAME matched nothing and then passes alone
   local name="$1"; shift
+  never_matched "$name" || return 1
   echo "retry $name: it matched nothing (Fast DDS 2.9.1 secure discovery, docs/deployment.md section 5): once more, alone"
   mv "$out/$name.log" "$out/$name.first.log"
   local rc=0; "$@" >"$out/$name.log" 2>>"$out/$name.err" || rc=$?
@@ -90,19 +92,8 @@ result intruder $intr 0 || fail=1
 result monitor-events $mon_e 3 || fail=1
 result monitor-state $mon_s 0 || state_ok=0
 pids=()
-if [ $ctrl_ok -eq 0 ]; then
-  if never_matched controller; then
-    retry_alone controller "$bin/gaitcast-controller-example" --profile gaitcast_secure_controller-1 \
-      --subject walker --expect-events 30 --expect-replies 3 --query-period 0.2 --print-period 2 \
-      --duration 40 || fail=1
-  else fail=1; fi
-fi
-if [ $state_ok -eq 0 ]; then
-  if never_matched monitor-state; then
-    retry_alone monitor-state "$P" sub --profile gaitcast_secure_monitor --topic gait_state \
-      --subject walker --expect 20 --timeout 30 || fail=1
-  else fail=1; fi
-fi
+[ $ctrl_ok -eq 1 ] || retry_alone controller "${controller[@]}" || fail=1
+[ $state_ok -eq 1 ] || retry_alone monitor-state "${monitor_state[@]}" || fail=1
 "${run[@]}" status || { echo "FAIL: a secured service died (logs in $out/run)"; fail=1; }
 if [ $fail -ne 0 ]; then
   for f in "$out"/run/*.log "$out"/controller.err; do echo "----- $f"; tail -n 15 "$f"; done
